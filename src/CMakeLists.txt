@@ -1,0 +1,35 @@
+# The library: every .cpp below src/ except the command line. Files are globbed so that
+# adding a module is adding a file pair; CONFIGURE_DEPENDS re-globs on build.
+file(GLOB_RECURSE GG_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER GG_LIB_SOURCES EXCLUDE REGEX "/cli/")
+
+# The few files that include CGAL are compiled apart: CGAL's target adds -frounding-math,
+# which we do not want on the hot paths. Add a file here when it starts including CGAL.
+set(GG_CGAL_SOURCES)
+foreach(f mesh/repair.cpp mesh/validate.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+    list(APPEND GG_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+  endif()
+endforeach()
+list(REMOVE_ITEM GG_LIB_SOURCES ${GG_CGAL_SOURCES})
+add_library(gyrogauss_lib STATIC ${GG_LIB_SOURCES})
+if(GG_CGAL_SOURCES)
+  add_library(gyrogauss_cgal OBJECT ${GG_CGAL_SOURCES})
+  target_include_directories(gyrogauss_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(gyrogauss_cgal PRIVATE -Wall -Wextra)
+  target_link_libraries(gyrogauss_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
+  target_sources(gyrogauss_lib PRIVATE $<TARGET_OBJECTS:gyrogauss_cgal>)
+endif()
+set_target_properties(gyrogauss_lib PROPERTIES OUTPUT_NAME gyrogauss)
+target_include_directories(gyrogauss_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(gyrogauss_lib PRIVATE -Wall -Wextra)
+# CGAL, assimp and Eigen are private: no public header of ours includes them (CGAL only
+# in a few .cpp files; see README "Layout").
+target_link_libraries(gyrogauss_lib
+  PRIVATE assimp::assimp Eigen3::Eigen $<LINK_ONLY:CGAL::CGAL>
+  PUBLIC nlohmann_json::nlohmann_json)
+
+file(GLOB GG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(gyrogauss ${GG_CLI_SOURCES})
+target_compile_options(gyrogauss PRIVATE -Wall -Wextra)
+target_link_libraries(gyrogauss PRIVATE gyrogauss_lib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,38 @@
+// Large buffers backed by transparent huge pages. On this project's machines (and many
+// VMs) first-touching fresh memory costs more than everything else an import does:
+// filling the 94 MB position array of a 1.3M-face STL took 0.5-1.1 s page by page and
+// 0.05-0.1 s with MADV_HUGEPAGE (THP is in "madvise" mode there). So the big arrays of
+// import and weld are reserved first, advised, and only then written.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace gg {
+
+// Asks for huge pages on the whole 2 MB pages inside [p, p + bytes). A hint only:
+// errors are ignored, small ranges left alone.
+inline void advise_huge_pages([[maybe_unused]] const void* p, [[maybe_unused]] std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (bytes < 2 * kHuge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
+// v.reserve(n), with the new (still untouched) storage advised for huge pages.
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  if (n <= v.capacity()) return;
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+}  // namespace gg

@@ -1,0 +1,39 @@
+// Reading triangle meshes from files: OBJ, STL (ASCII/binary), PLY (ASCII/binary, faces
+// or triangle strips), OFF, glTF 2 (.gltf/.glb). OBJ, STL, PLY and OFF are read by strict
+// readers of ours (io/read_*.cpp): assimp 5.2 clamps bad OFF indices, aborts on a
+// truncated OFF, segfaults on a truncated binary PLY, reads past the vertices on a bad PLY
+// index, decodes igea.ply's triangle strip as 1 triangle and names no line for a bad OBJ
+// index. glTF 2 goes through assimp (aiProcess_Triangulate | ValidateDataStructure, node
+// transforms applied). Several meshes in one file are merged; polygons triangulated as
+// fans; points and lines dropped with a warning. No welding here (mesh/weld.h), no
+// validation beyond what is needed to hand back a soup whose indices are in range and
+// whose coordinates are what the file says (mesh/validate.h judges them).
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/soup.h"
+
+namespace gg {
+
+struct ImportResult {
+  TriangleSoup soup;
+  std::string format;                    // "obj", "stl-binary", "stl-ascii", "ply", "off", "gltf", ...
+  std::size_t meshes_merged = 1;         // number of meshes in the file that were merged
+  std::size_t polygons_triangulated = 0; // input faces with more than 3 corners
+  std::vector<std::string> warnings;     // things dropped (points, lines), and similar
+};
+
+// Throws InputError with a message naming the file and the problem: missing path,
+// directory, empty file, unknown extension, unparsable content, zero faces, truncated
+// or inconsistent binary data, indices out of range. Coordinates are returned as read
+// (non-finite ones included: validation refuses them with a count).
+ImportResult import_mesh(const std::filesystem::path& path);
+
+// The file extensions import_mesh accepts (lower case, with dot).
+const std::vector<std::string>& supported_extensions();
+
+}  // namespace gg

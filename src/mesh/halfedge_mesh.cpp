@@ -1,0 +1,116 @@
+#include "mesh/halfedge_mesh.h"
+
+#include <string>
+
+#include "core/error.h"
+#include "mesh/edge_table.h"
+
+namespace gg {
+
+namespace {
+std::string edge_name(Index a, Index b) {
+  return "vertices " + std::to_string(a) + "-" + std::to_string(b);
+}
+}  // namespace
+
+HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup) {
+  const Index nv = Index(soup.positions.size());
+  const Index nf = Index(soup.triangles.size());
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = soup.triangles[f];
+    for (Index v : t)
+      if (v >= nv) throw InputError("face " + std::to_string(f) + " has an out-of-range vertex index");
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+      throw InputError("face " + std::to_string(f) + " repeats a vertex");
+  }
+  const EdgeTable et = EdgeTable::build(soup);
+
+  HalfedgeMesh m;
+  const Index ne = et.num_edges();
+  Index nb = 0;
+  for (Index e = 0; e < ne; ++e) {
+    const Index k = et.valence(e);
+    if (k > 2) throw InputError("non-manifold edge (" + std::to_string(k) + " faces) at " +
+                                edge_name(et.ends[e][0], et.ends[e][1]));
+    if (k == 1) ++nb;
+  }
+  const Index ni = 3 * nf;
+  m.twin_.assign(ni + nb, kInvalidIndex);
+  m.tail_.resize(ni + nb);
+  m.edge_.resize(ni + nb);
+  m.edge_halfedge_.resize(ne);
+  m.boundary_next_.assign(nb, kInvalidIndex);
+  m.boundary_prev_.assign(nb, kInvalidIndex);
+  for (Index h = 0; h < ni; ++h) {
+    m.tail_[h] = corner_tail(soup, h);
+    m.edge_[h] = et.corner_edge[h];
+  }
+
+  // Twins; a boundary halfedge for each edge with one face. Its tail is the interior
+  // halfedge's head.
+  std::vector<Index> boundary_out(nv, kInvalidIndex);  // outgoing boundary halfedge per vertex
+  Index next_b = ni;
+  for (Index e = 0; e < ne; ++e) {
+    const Index* c = et.corners.data() + et.offsets[e];
+    m.edge_halfedge_[e] = c[0];
+    if (et.valence(e) == 2) {
+      if (corner_tail(soup, c[0]) == corner_tail(soup, c[1]))
+        throw InputError("inconsistent orientation: faces " + std::to_string(c[0] / 3) + " and " +
+                         std::to_string(c[1] / 3) + " traverse " +
+                         edge_name(et.ends[e][0], et.ends[e][1]) + " in the same direction");
+      m.twin_[c[0]] = c[1];
+      m.twin_[c[1]] = c[0];
+    } else {
+      const Index b = next_b++;
+      m.twin_[c[0]] = b;
+      m.twin_[b] = c[0];
+      m.tail_[b] = corner_head(soup, c[0]);
+      m.edge_[b] = e;
+      Index& slot = boundary_out[m.tail_[b]];
+      if (slot != kInvalidIndex)
+        throw InputError("non-manifold vertex " + std::to_string(m.tail_[b]) +
+                         " (several boundary fans meet there)");
+      slot = b;
+    }
+  }
+  // Boundary loops: the boundary halfedge b = (u -> w) continues with the boundary
+  // halfedge leaving w.
+  for (Index b = ni; b < ni + nb; ++b) {
+    const Index w = m.tail_[m.twin_[b]];  // head of b is the interior twin's tail
+    const Index n = boundary_out[w];
+    m.boundary_next_[b - ni] = n;
+    m.boundary_prev_[n - ni] = b;
+  }
+
+  // From here on the accessors (next, prev, is_boundary_halfedge) need the face count.
+  m.triangles_ = std::move(soup.triangles);
+
+  // One outgoing halfedge per vertex: the clockwise-most for boundary vertices.
+  m.vertex_halfedge_.assign(nv, kInvalidIndex);
+  for (Index h = 0; h < ni; ++h) {
+    const Index v = m.tail_[h];
+    if (m.vertex_halfedge_[v] == kInvalidIndex) m.vertex_halfedge_[v] = h;
+  }
+  for (Index v = 0; v < nv; ++v) {
+    if (boundary_out[v] != kInvalidIndex) {
+      // The interior halfedge leaving v whose twin is boundary is the twin of the
+      // boundary halfedge arriving at v.
+      m.vertex_halfedge_[v] = m.twin_[m.boundary_prev_[boundary_out[v] - ni]];
+    }
+  }
+  // Every vertex must have a single fan: walking around it must meet all its corners.
+  std::vector<Index> corner_count(nv, 0);
+  for (Index h = 0; h < ni; ++h) ++corner_count[m.tail_[h]];
+  for (Index v = 0; v < nv; ++v) {
+    if (m.vertex_halfedge_[v] == kInvalidIndex) continue;
+    Index seen = 0;
+    m.for_each_outgoing(v, [&](Index) { ++seen; });
+    if (seen != corner_count[v])
+      throw InputError("non-manifold vertex " + std::to_string(v) + " (" + std::to_string(corner_count[v]) +
+                       " faces in more than one fan)");
+  }
+  m.positions_ = std::move(soup.positions);
+  return m;
+}
+
+}  // namespace gg

@@ -1,0 +1,48 @@
+#include "mesh/load.h"
+
+#include "core/error.h"
+#include "io/import.h"
+
+namespace gg {
+
+LoadedMesh load_soup(TriangleSoup soup, const LoadOptions& options, const std::string& name) {
+  if (!(options.weld_tolerance >= 0) || !std::isfinite(options.weld_tolerance))
+    throw UsageError("--weld-tolerance must be a finite number >= 0");
+  LoadReport report;
+  report.weld = weld_vertices(soup, options.weld_tolerance);
+  report.validation = validate(soup);
+  const ValidationReport* final_report = &report.validation;
+  ValidationReport after;
+  if (options.repair && !report.validation.findings.empty()) {
+    // Not repairable (non-finite coordinates, bad indices): refuse before touching it.
+    for (const Finding& f : report.validation.findings)
+      if (f.fatal && !f.repairable) throw InputError(name + ": " + report.validation.refusal());
+    report.repair = repair(soup);
+    after = validate(soup);
+    final_report = &after;
+    if (!after.usable())
+      throw InputError(name + ": repair left " + after.refusal() + " (please report this mesh)");
+  }
+  if (!final_report->usable()) throw InputError(name + ": " + final_report->refusal());
+  for (const Finding& f : final_report->findings)
+    if (!f.fatal) report.warnings.push_back(f.describe());
+  try {
+    return LoadedMesh{HalfedgeMesh::build(std::move(soup)), std::move(report)};
+  } catch (const InputError& e) {
+    // Validation passed, so this is a gap between validate() and build(): say so.
+    throw InputError(name + ": " + e.what());
+  }
+}
+
+LoadedMesh load_mesh(const std::filesystem::path& path, const LoadOptions& options) {
+  ImportResult imported = import_mesh(path);
+  const std::string name = path.string();
+  LoadedMesh out = load_soup(std::move(imported.soup), options, name);
+  out.report.format = imported.format;
+  out.report.meshes_merged = imported.meshes_merged;
+  out.report.polygons_triangulated = imported.polygons_triangulated;
+  out.report.warnings.insert(out.report.warnings.begin(), imported.warnings.begin(), imported.warnings.end());
+  return out;
+}
+
+}  // namespace gg

@@ -1,0 +1,25 @@
+# One GoogleTest executable per tests/test_*.cpp, each test registered with ctest.
+include(GoogleTest)
+
+get_filename_component(GG_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+
+add_library(gg_test_support STATIC support/test_support.cpp)
+target_include_directories(gg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gg_test_support PUBLIC gyrogauss_lib GTest::gtest)
+target_compile_definitions(gg_test_support PUBLIC
+  GG_SHARED_MESHES_DIR="${GG_SHARED_DIR}/meshes"
+  GG_BUNDLED_MESHES_DIR="${CMAKE_SOURCE_DIR}/meshes"
+  GG_CLI_PATH="$<TARGET_FILE:gyrogauss>")
+
+file(GLOB GG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${GG_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE gg_test_support gyrogauss_lib GTest::gtest_main)
+  # Tests that run the program need it built first (by convention their files mention
+  # "cli" in the name); the others need only the library.
+  if(name MATCHES "cli")
+    add_dependencies(${name} gyrogauss)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,11 @@
+# One Google Benchmark executable per tools/bench/bench_*.cpp (globbed: adding a
+# benchmark is adding a file). Each file provides its own main (BENCHMARK_MAIN() or a
+# custom one). Benchmarks measure speed; they are not tests and are not run by ctest.
+# assimp is linked too: bench_load compares our loader with assimp's plain read.
+file(GLOB GG_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${GG_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_link_libraries(${name} PRIVATE gyrogauss_lib benchmark::benchmark assimp::assimp)
+endforeach()
