@@ -1,0 +1,262 @@
+#include "geometry/curvature.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "geometry/compensated_sum.h"
+#include "geometry/face_geometry.h"
+#include "mesh/mesh_info.h"
+#include "surfaces/surface.h"
+
+namespace gg {
+
+namespace {
+
+// 2 pi and pi as double-double (hi + lo), so that 2 pi m - a keeps its last bits.
+constexpr double kTwoPiHi = 6.283185307179586232;   // nearest double to 2 pi
+constexpr double kTwoPiLo = 2.4492935982947064e-16;  // 2 pi - kTwoPiHi
+constexpr double kPiHi = 3.141592653589793116;
+constexpr double kPiLo = 1.2246467991473532e-16;
+
+// Per-vertex accumulators of the face-wise pass, packed so that a corner touches one
+// cache line: the running product re + i im of the vertex's corner rotations, its
+// winding number, and the barycentric area. The angle sum is
+// 2 pi * (winding + [im < 0]) + atan2(im, re) (MODEL.md section 9): each factor turns
+// counter-clockwise by the corner angle in [0, pi], so im going from < 0 to >= 0 is a
+// crossing of the positive real axis, one full turn.
+struct VertexAccumulator {
+  double re = 1, im = 0, area = 0;
+  int winding = 0;
+
+  // Multiplies by the corner's (d + i c), unnormalised (its argument is what counts).
+  void multiply(double zr, double zi) {
+    double nr = re * zr - im * zi;
+    double ni = re * zi + im * zr;
+    winding += int(im < 0.0) & int(ni >= 0.0);
+    // Keep |product| in [2^-100, 2^100] by exact power-of-two rescaling (the argument is
+    // untouched), so that a factor of any size a mesh can have (|a||b| within ~1e+-150,
+    // beyond which |n_f|^2 itself over- or underflows) cannot push it out of range.
+    const double mag = std::abs(nr) + std::abs(ni);
+    if (!(mag >= 0x1p-100 && mag <= 0x1p100) && mag > 0 && mag < HUGE_VAL) [[unlikely]] {
+      const int e = std::ilogb(mag);
+      nr = std::ldexp(nr, -e);
+      ni = std::ldexp(ni, -e);
+    }
+    re = nr;
+    im = ni;
+  }
+};
+
+// Multiplies the three corner rotations d_i + i c (c = |n_f|, the same sine part for the
+// three corners, MODEL.md section 9) of one face into its vertices' products and adds
+// A_f / 3 to their areas. No normalisation: it would cost a division per face and two
+// roundings per corner, and the argument does not need it.
+inline void scatter_face(const Triangle& t, const FaceGeometry& g, VertexAccumulator* acc) {
+  const double c = g.twice_area;
+  const double third = c / 6.0;
+  for (int i = 0; i < 3; ++i) {
+    VertexAccumulator& a = acc[t[i]];
+    a.area += third;
+    // A corner with a zero-length side has no angle; count it as 0 (factor 1).
+    if (std::abs(g.dot[i]) + c > 0) [[likely]]
+      a.multiply(g.dot[i], c);
+  }
+}
+
+}  // namespace
+
+VertexAreaKind parse_vertex_area_kind(const std::string& name) {
+  if (name == "barycentric") return VertexAreaKind::barycentric;
+  if (name == "voronoi") return VertexAreaKind::voronoi;
+  throw UsageError("unknown vertex area '" + name + "' (expected barycentric or voronoi)");
+}
+
+const char* to_string(VertexAreaKind kind) {
+  return kind == VertexAreaKind::voronoi ? "voronoi" : "barycentric";
+}
+
+std::vector<double> corner_angles(const HalfedgeMesh& mesh) {
+  const Index nf = mesh.num_faces();
+  std::vector<double> angles(3 * std::size_t(nf));
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    FaceGeometry g;
+    face_geometry(pos[t[0]], pos[t[1]], pos[t[2]], g);
+    for (int i = 0; i < 3; ++i) angles[3 * std::size_t(f) + i] = std::atan2(g.twice_area, g.dot[i]);
+  }
+  return angles;
+}
+
+void compute_angle_defect_and_area(const HalfedgeMesh& mesh, AngleDefectAndArea& out) {
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  thread_local std::vector<VertexAccumulator> acc;  // reused: no allocation in a steady loop
+  acc.assign(nv, VertexAccumulator{});
+  out.face_area.resize(nf);
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    FaceGeometry g;
+    face_geometry(pos[t[0]], pos[t[1]], pos[t[2]], g);
+    out.face_area[f] = 0.5 * g.twice_area;
+    scatter_face(t, g, acc.data());
+  }
+  // Boundary vertices from the boundary halfedges (few, sequential), not per vertex.
+  out.boundary.assign(nv, 0);
+  for (Index h = mesh.num_interior_halfedges(); h < mesh.num_halfedges(); ++h) out.boundary[mesh.tail(h)] = 1;
+  out.angle_sum.resize(nv);
+  out.angle_defect.resize(nv);
+  out.boundary_turning.resize(nv);
+  out.barycentric_area.resize(nv);
+  for (Index v = 0; v < nv; ++v) {
+    const VertexAccumulator& z = acc[v];
+    out.barycentric_area[v] = z.area;
+    if (mesh.is_isolated_vertex(v)) {
+      out.angle_sum[v] = out.angle_defect[v] = out.boundary_turning[v] = 0;
+      continue;
+    }
+    // + 0.0 turns a -0 imaginary part (a corner of exactly pi, e.g. 1 * (-1 + 0i))
+    // into +0, as the winding count already treats it; atan2 would otherwise say -pi.
+    const double a = std::atan2(z.im + 0.0, z.re);
+    const double m = double(z.winding + int(z.im < 0.0));
+    out.angle_sum[v] = (kTwoPiHi * m + a) + kTwoPiLo * m;
+    if (out.boundary[v]) {
+      // kappa = pi - 2 pi m - a
+      const double k = 1.0 - 2.0 * m;
+      out.boundary_turning[v] = (kPiHi * k - a) + kPiLo * k;
+      out.angle_defect[v] = 0;
+    } else {
+      // Theta = 2 pi (1 - m) - a: for a nearly flat vertex m = 1 and Theta = -a exactly.
+      const double k = 1.0 - m;
+      out.angle_defect[v] = (kTwoPiHi * k - a) + kTwoPiLo * k;
+      out.boundary_turning[v] = 0;
+    }
+  }
+}
+
+std::vector<double> mixed_voronoi_areas(const HalfedgeMesh& mesh) {
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  std::vector<double> area(nv, 0.0);
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    FaceGeometry g;
+    face_geometry(pos[t[0]], pos[t[1]], pos[t[2]], g);
+    const double af = 0.5 * g.twice_area;
+    if (!(g.twice_area > 0)) continue;  // degenerate face: no area to hand out
+    int obtuse = -1;
+    for (int i = 0; i < 3; ++i)
+      if (g.dot[i] < 0) obtuse = i;
+    if (obtuse >= 0) {
+      for (int i = 0; i < 3; ++i) area[t[i]] += i == obtuse ? af / 2 : af / 4;
+      continue;
+    }
+    // Edge k = (corner k -> corner k+1) of squared length len2[k] is opposite corner k+2.
+    const double cot0 = g.dot[0] / g.twice_area, cot1 = g.dot[1] / g.twice_area,
+                 cot2 = g.dot[2] / g.twice_area;
+    area[t[0]] += (g.len2[0] * cot2 + g.len2[2] * cot1) / 8;
+    area[t[1]] += (g.len2[0] * cot2 + g.len2[1] * cot0) / 8;
+    area[t[2]] += (g.len2[1] * cot0 + g.len2[2] * cot1) / 8;
+  }
+  return area;
+}
+
+std::vector<double> curvature_density(const HalfedgeMesh& mesh, const std::vector<std::uint8_t>& boundary,
+                                      const std::vector<double>& angle_defect,
+                                      const std::vector<double>& vertex_area) {
+  const Index nv = mesh.num_vertices();
+  std::vector<double> k(nv, 0.0);
+  for (Index v = 0; v < nv; ++v)
+    if (!boundary[v] && vertex_area[v] > 0) k[v] = angle_defect[v] / vertex_area[v];
+  // Boundary vertices: sum Theta_u / sum A_u over interior neighbours u, each edge once.
+  std::vector<double> num(nv, 0.0), den(nv, 0.0);
+  for (Index e = 0; e < mesh.num_edges(); ++e) {
+    const Index h = mesh.edge_halfedge(e);
+    const Index a = mesh.tail(h), b = mesh.head(h);
+    if (boundary[a] && !boundary[b]) { num[a] += angle_defect[b]; den[a] += vertex_area[b]; }
+    if (boundary[b] && !boundary[a]) { num[b] += angle_defect[a]; den[b] += vertex_area[a]; }
+  }
+  for (Index v = 0; v < nv; ++v)
+    if (boundary[v]) k[v] = den[v] > 0 ? num[v] / den[v] : 0.0;
+  return k;
+}
+
+Curvature compute_curvature(const HalfedgeMesh& mesh, const CurvatureOptions& options) {
+  AngleDefectAndArea base;
+  compute_angle_defect_and_area(mesh, base);
+  Curvature c;
+  c.area_kind = options.area;
+  c.boundary = std::move(base.boundary);
+  c.angle_sum = std::move(base.angle_sum);
+  c.angle_defect = std::move(base.angle_defect);
+  c.boundary_turning = std::move(base.boundary_turning);
+  c.face_area = std::move(base.face_area);
+  c.vertex_area = options.area == VertexAreaKind::voronoi ? mixed_voronoi_areas(mesh)
+                                                          : std::move(base.barycentric_area);
+  c.curvature_density = curvature_density(mesh, c.boundary, c.angle_defect, c.vertex_area);
+
+  // Gauss-Bonnet per face component, chi_c = V_c - E_c + F_c.
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  const FaceComponents comps = face_components(mesh);
+  std::vector<long> chi(comps.count, 0);
+  std::vector<CompensatedSum> defect(comps.count), turning(comps.count);
+  for (Index f = 0; f < nf; ++f) ++chi[comps.component[f]];
+  for (Index e = 0; e < mesh.num_edges(); ++e) --chi[comps.component[mesh.edge_halfedge(e) / 3]];
+  c.vertex_component.assign(nv, kInvalidIndex);
+  CompensatedSum total_defect, total_turning;
+  for (Index v = 0; v < nv; ++v) {
+    if (mesh.is_isolated_vertex(v)) continue;
+    const Index k = comps.component[mesh.vertex_halfedge(v) / 3];
+    c.vertex_component[v] = k;
+    ++chi[k];
+    defect[k].add(c.angle_defect[v]);
+    turning[k].add(c.boundary_turning[v]);
+    total_defect.add(c.angle_defect[v]);
+    total_turning.add(c.boundary_turning[v]);
+  }
+  auto finish = [](double d, double t, long x) {
+    GaussBonnet gb;
+    gb.sum_angle_defect = d;
+    gb.sum_boundary_turning = t;
+    gb.euler_characteristic = x;
+    gb.two_pi_chi = 2 * std::numbers::pi * double(x);
+    // residual = d + t - 2 pi chi, with 2 pi as double-double.
+    gb.residual = ((d + t) - kTwoPiHi * double(x)) - kTwoPiLo * double(x);
+    return gb;
+  };
+  long total_chi = 0;
+  c.components.resize(comps.count);
+  for (Index k = 0; k < comps.count; ++k) {
+    c.components[k] = finish(defect[k].value(), turning[k].value(), chi[k]);
+    total_chi += chi[k];
+  }
+  c.total = finish(total_defect.value(), total_turning.value(), total_chi);
+  return c;
+}
+
+CurvatureError compare_with_surface(const HalfedgeMesh& mesh, const Curvature& curvature,
+                                    const Surface& surface) {
+  const Index nv = mesh.num_vertices();
+  CurvatureError r;
+  r.exact.assign(nv, 0.0);
+  r.error.assign(nv, 0.0);
+  CompensatedSum weighted, weight;
+  for (Index v = 0; v < nv; ++v) {
+    if (mesh.is_isolated_vertex(v)) continue;
+    const Vec3 q = surface.closest_point(mesh.position(v));
+    r.exact[v] = surface.gaussian_curvature(q);
+    r.error[v] = curvature.curvature_density[v] - r.exact[v];
+    r.max = std::max(r.max, std::abs(r.error[v]));
+    weighted.add(curvature.vertex_area[v] * r.error[v] * r.error[v]);
+    weight.add(curvature.vertex_area[v]);
+  }
+  r.l2 = weight.value() > 0 ? std::sqrt(weighted.value() / weight.value()) : 0.0;
+  return r;
+}
+
+}  // namespace gg

@@ -1,0 +1,129 @@
+#include "geometry/field_model.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "geometry/compensated_sum.h"
+#include "geometry/curvature.h"
+
+namespace gg {
+
+namespace {
+
+// k solving M k = mu over the vertices with positive area (the others get k = 0: an
+// isolated vertex has an empty row). MODEL.md section 4, galerkin.
+std::vector<double> solve_p1_projection(const HalfedgeMesh& mesh, const std::vector<double>& face_area,
+                                        const std::vector<double>& vertex_area,
+                                        const std::vector<double>& mu) {
+  const Index nv = mesh.num_vertices();
+  std::vector<int> row(nv, -1);
+  int n = 0;
+  for (Index v = 0; v < nv; ++v)
+    if (vertex_area[v] > 0) row[v] = n++;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(9 * std::size_t(mesh.num_faces()));
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle& t = mesh.triangle(f);
+    const double a = face_area[f];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const int ri = row[t[i]], rj = row[t[j]];
+        if (ri >= 0 && rj >= 0) triplets.emplace_back(ri, rj, i == j ? a / 6 : a / 12);
+      }
+  }
+  Eigen::SparseMatrix<double> m(n, n);
+  m.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::VectorXd rhs(n);
+  for (Index v = 0; v < nv; ++v)
+    if (row[v] >= 0) rhs[row[v]] = mu[v];
+  std::vector<double> k(nv, 0.0);
+  if (n == 0) return k;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(m);
+  if (ldlt.info() != Eigen::Success)
+    throw InputError("galerkin field: the P1 mass matrix could not be factorised");
+  const Eigen::VectorXd x = ldlt.solve(rhs);
+  if (ldlt.info() != Eigen::Success || !x.allFinite())
+    throw InputError("galerkin field: solving M k = Theta failed");
+  for (Index v = 0; v < nv; ++v)
+    if (row[v] >= 0) k[v] = x[row[v]];
+  return k;
+}
+
+}  // namespace
+
+FieldModelKind parse_field_model_kind(const std::string& name) {
+  if (name == "face") return FieldModelKind::face;
+  if (name == "linear") return FieldModelKind::linear;
+  if (name == "vertex") return FieldModelKind::vertex;
+  if (name == "galerkin") return FieldModelKind::galerkin;
+  throw UsageError("unknown field model '" + name + "' (expected face, linear, vertex or galerkin)");
+}
+
+const char* to_string(FieldModelKind kind) {
+  switch (kind) {
+    case FieldModelKind::face: return "face";
+    case FieldModelKind::linear: return "linear";
+    case FieldModelKind::vertex: return "vertex";
+    case FieldModelKind::galerkin: return "galerkin";
+  }
+  return "face";
+}
+
+std::vector<double> apply_p1_mass_matrix(const HalfedgeMesh& mesh, std::span<const double> x) {
+  std::vector<double> y(mesh.num_vertices(), 0.0);
+  const auto pos = mesh.positions();
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Triangle& t = mesh.triangle(f);
+    const double a = 0.5 * norm(cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]));
+    const double s = x[t[0]] + x[t[1]] + x[t[2]];
+    // (M x)_i over this face = A/12 (2 x_i + x_j + x_k) = A/12 (x_i + s)
+    for (int i = 0; i < 3; ++i) y[t[i]] += a / 12 * (x[t[i]] + s);
+  }
+  return y;
+}
+
+FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  FieldModel fm;
+  fm.kind_ = kind;
+  fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
+  fm.face_flux_.assign(nf, 0.0);
+  fm.vertex_measure_.assign(nv, 0.0);
+  fm.vertex_values_.assign(nv, 0.0);
+  if (kind == FieldModelKind::vertex) return fm;  // all curvature at the vertices
+
+  AngleDefectAndArea base;
+  compute_angle_defect_and_area(mesh, base);
+  // Barycentric K_v, extrapolated at the boundary (MODEL.md sections 3, 4).
+  const std::vector<double> k =
+      curvature_density(mesh, base.boundary, base.angle_defect, base.barycentric_area);
+  for (Index v = 0; v < nv; ++v)
+    fm.vertex_measure_[v] = base.boundary[v] ? k[v] * base.barycentric_area[v] : base.angle_defect[v];
+  fm.total_vertex_measure_ = compensated_total(fm.vertex_measure_);
+
+  if (kind == FieldModelKind::galerkin) {
+    fm.vertex_values_ = solve_p1_projection(mesh, base.face_area, base.barycentric_area, fm.vertex_measure_);
+    const std::vector<double> mk = apply_p1_mass_matrix(mesh, fm.vertex_values_);
+    for (Index v = 0; v < nv; ++v)
+      fm.galerkin_residual_ = std::max(fm.galerkin_residual_, std::abs(mk[v] - fm.vertex_measure_[v]));
+  } else {
+    fm.vertex_values_ = k;
+  }
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = mesh.triangle(f);
+    double* c = fm.corner_values_.data() + 3 * std::size_t(f);
+    for (int i = 0; i < 3; ++i) c[i] = fm.vertex_values_[t[i]];
+    if (kind == FieldModelKind::face) {
+      const double b = (c[0] + c[1] + c[2]) / 3.0;  // B_f = Phi_f / A_f
+      c[0] = c[1] = c[2] = b;
+    }
+    fm.face_flux_[f] = base.face_area[f] * fm.face_mean(f);
+  }
+  fm.total_flux_ = compensated_total(fm.face_flux_);
+  return fm;
+}
+
+}  // namespace gg

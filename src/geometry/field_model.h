@@ -1,0 +1,92 @@
+// The field the disk feels, MODEL.md section 4: each vertex's holonomy Theta_v spread
+// over its faces, as one of four models selected by name. Every model is stored the same
+// way, for the walk's hot loop: three corner values per face in one flat array
+// (corner_values()[3 f + i] at corner i of face f), the field at barycentric (b0, b1, b2)
+// being b0 c0 + b1 c1 + b2 c2; for the piecewise-constant models the three are equal.
+//
+//   face      B_f = Phi_f / A_f = mean of the corner K_v, constant in the face
+//   linear    barycentric interpolation of the corner K_v (same flux per face as face)
+//   vertex    zero (all curvature concentrated at vertices)
+//   galerkin  piecewise-linear k solving M k = mu, M the consistent P1 mass matrix,
+//             mu the vertex measure below (the L2 projection of the vertex measure)
+//
+// K_v is always the barycentric density (MODEL.md section 4), so the flux is exact:
+// the vertex measure is mu_v = Theta_v at interior vertices and mu_v = K_v A_v at
+// boundary vertices (K_v extrapolated from the interior, section 3), and for face,
+// linear and galerkin
+//     sum_f Phi_f = sum_v mu_v = sum_interior Theta_v + sum_boundary K_v A_v,
+// which on a closed mesh is sum_v Theta_v = 2 pi chi. For vertex, sum_f Phi_f = 0.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mesh/halfedge_mesh.h"
+
+namespace gg {
+
+enum class FieldModelKind { face, linear, vertex, galerkin };
+
+// "face" | "linear" | "vertex" | "galerkin"; anything else is a UsageError.
+FieldModelKind parse_field_model_kind(const std::string& name);
+const char* to_string(FieldModelKind kind);
+
+class FieldModel {
+ public:
+  FieldModel() = default;
+
+  // Computes the barycentric curvature of the mesh and the model's field. galerkin
+  // throws InputError if the mass matrix cannot be factorised.
+  static FieldModel build(const HalfedgeMesh& mesh, FieldModelKind kind);
+
+  FieldModelKind kind() const { return kind_; }
+  // True for face and vertex: the field is one value per face (the in-face motion is a
+  // circular arc, MODEL.md section 4).
+  bool constant_in_face() const { return kind_ == FieldModelKind::face || kind_ == FieldModelKind::vertex; }
+
+  // --- hot-loop lookups --------------------------------------------------------------
+  // The three corner values of face f.
+  const double* face_corners(Index f) const { return corner_values_.data() + 3 * std::size_t(f); }
+  // The field at barycentric coordinates (1 - b1 - b2, b1, b2) of face f.
+  double field_at(Index f, double b1, double b2) const {
+    const double* c = face_corners(f);
+    return c[0] + b1 * (c[1] - c[0]) + b2 * (c[2] - c[0]);
+  }
+  // Mean field of face f, Phi_f / A_f; the constant B_f for face and vertex.
+  double face_mean(Index f) const {
+    const double* c = face_corners(f);
+    return (c[0] + c[1] + c[2]) / 3.0;
+  }
+  // Flux Phi_f = integral of the field over face f = A_f * face_mean(f).
+  double flux(Index f) const { return face_flux_[f]; }
+
+  // --- whole arrays ------------------------------------------------------------------
+  std::span<const double> corner_values() const { return corner_values_; }  // 3F
+  std::span<const double> face_flux() const { return face_flux_; }          // F
+  // The vertex measure mu_v the model spreads (see above); zero for vertex.
+  std::span<const double> vertex_measure() const { return vertex_measure_; }
+  // Per-vertex values the field interpolates: K_v (face, linear), k_v (galerkin), 0 (vertex).
+  std::span<const double> vertex_values() const { return vertex_values_; }
+  // sum_f Phi_f, compensated.
+  double total_flux() const { return total_flux_; }
+  // sum_v mu_v, compensated (sum_interior Theta_v + sum_boundary K_v A_v).
+  double total_vertex_measure() const { return total_vertex_measure_; }
+  // galerkin only: max_v |(M k - mu)_v| after the solve (0 for the others).
+  double galerkin_residual() const { return galerkin_residual_; }
+
+ private:
+  FieldModelKind kind_ = FieldModelKind::face;
+  std::vector<double> corner_values_;
+  std::vector<double> face_flux_;
+  std::vector<double> vertex_measure_;
+  std::vector<double> vertex_values_;
+  double total_flux_ = 0, total_vertex_measure_ = 0, galerkin_residual_ = 0;
+};
+
+// The consistent P1 mass matrix M applied to a vertex function x: (M x)_v =
+// sum over faces f at v of A_f/12 (2 x_v + sum of x at the other two corners).
+// Exposed for tests (checking M k = mu independently of the solver).
+std::vector<double> apply_p1_mass_matrix(const HalfedgeMesh& mesh, std::span<const double> x);
+
+}  // namespace gg
