@@ -1,6 +1,7 @@
 #include "mesh/edge_table.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 
 namespace gg {
@@ -17,50 +18,50 @@ EdgeTable EdgeTable::build(const TriangleSoup& soup) {
     ++start[std::min(a, b) + 1];
   }
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<Index> bucket(nh);
+  // Each entry packs (other endpoint, halfedge) into one 64-bit key, so sorting a
+  // bucket compares plain integers in contiguous memory, and ties break by halfedge
+  // index (a deterministic corner order).
+  std::vector<std::uint64_t> bucket(nh);
   {
     std::vector<Index> fill(start.begin(), start.end() - 1);
     for (std::size_t h = 0; h < nh; ++h) {
       const Index a = corner_tail(soup, Index(h)), b = corner_head(soup, Index(h));
-      bucket[fill[std::min(a, b)]++] = Index(h);
+      bucket[fill[std::min(a, b)]++] = (std::uint64_t(std::max(a, b)) << 32) | std::uint64_t(h);
     }
   }
 
   EdgeTable t;
-  t.corner_edge.assign(nh, kInvalidIndex);
-  t.corners.reserve(nh);
+  t.corner_edge.resize(nh);
+  t.corners.resize(nh);
   t.offsets.reserve(nh / 2 + 2);
   t.ends.reserve(nh / 2 + 1);
-  auto other = [&](Index h) {
-    return std::max(corner_tail(soup, h), corner_head(soup, h));
-  };
+  std::size_t k = 0;
   for (std::size_t v = 0; v < nv; ++v) {
-    Index* first = bucket.data() + start[v];
-    Index* last = bucket.data() + start[v + 1];
-    // Buckets hold about six halfedges: an insertion sort by the other endpoint, with
-    // the halfedge index as tie-break so the corner order is deterministic.
-    for (Index* i = first + 1; i < last; ++i) {
-      const Index x = *i;
-      const Index kx = other(x);
-      Index* j = i;
-      while (j > first && (other(*(j - 1)) > kx || (other(*(j - 1)) == kx && *(j - 1) > x))) {
+    std::uint64_t* first = bucket.data() + start[v];
+    std::uint64_t* last = bucket.data() + start[v + 1];
+    // Buckets hold about six entries: insertion sort.
+    for (std::uint64_t* i = first + 1; i < last; ++i) {
+      const std::uint64_t x = *i;
+      std::uint64_t* j = i;
+      while (j > first && *(j - 1) > x) {
         *j = *(j - 1);
         --j;
       }
       *j = x;
     }
-    for (Index* i = first; i < last;) {
-      const Index w = other(*i);
+    for (std::uint64_t* i = first; i < last;) {
+      const Index w = Index(*i >> 32);
       const Index e = Index(t.ends.size());
       t.ends.push_back({Index(v), w});
-      t.offsets.push_back(Index(t.corners.size()));
-      for (; i < last && other(*i) == w; ++i) {
-        t.corners.push_back(*i);
-        t.corner_edge[*i] = e;
+      t.offsets.push_back(Index(k));
+      for (; i < last && Index(*i >> 32) == w; ++i) {
+        const Index h = Index(*i & 0xFFFFFFFFu);
+        t.corners[k++] = h;
+        t.corner_edge[h] = e;
       }
     }
   }
-  t.offsets.push_back(Index(t.corners.size()));
+  t.offsets.push_back(Index(k));
   return t;
 }
 
