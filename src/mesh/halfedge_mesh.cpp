@@ -1,5 +1,6 @@
 #include "mesh/halfedge_mesh.h"
 
+#include <stdexcept>
 #include <string>
 
 #include "core/error.h"
@@ -14,6 +15,16 @@ std::string edge_name(Index a, Index b) {
 }  // namespace
 
 HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup) {
+  // Indices must be in range before the edge table can be built.
+  const Index nv = Index(soup.positions.size());
+  for (Index f = 0; f < Index(soup.triangles.size()); ++f)
+    for (Index v : soup.triangles[f])
+      if (v >= nv) throw InputError("face " + std::to_string(f) + " has an out-of-range vertex index");
+  const EdgeTable et = EdgeTable::build(soup);
+  return build(std::move(soup), et);
+}
+
+HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, const EdgeTable& et) {
   const Index nv = Index(soup.positions.size());
   const Index nf = Index(soup.triangles.size());
   for (Index f = 0; f < nf; ++f) {
@@ -23,7 +34,8 @@ HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup) {
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
       throw InputError("face " + std::to_string(f) + " repeats a vertex");
   }
-  const EdgeTable et = EdgeTable::build(soup);
+  if (et.corner_edge.size() != std::size_t(nf) * 3)
+    throw std::invalid_argument("HalfedgeMesh::build: edge table of another soup");
 
   HalfedgeMesh m;
   const Index ne = et.num_edges();

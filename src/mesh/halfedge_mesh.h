@@ -17,6 +17,8 @@
 
 namespace gg {
 
+struct EdgeTable;
+
 class HalfedgeMesh {
  public:
   HalfedgeMesh() = default;
@@ -24,6 +26,8 @@ class HalfedgeMesh {
   // Throws InputError naming the first defect if the soup is not a manifold, oriented
   // triangle mesh. Vertices referenced by no face are kept (isolated; no halfedge).
   static HalfedgeMesh build(TriangleSoup soup);
+  // The same with the soup's edge table already built (EdgeTable::build(soup)).
+  static HalfedgeMesh build(TriangleSoup soup, const EdgeTable& edges);
 
   Index num_vertices() const { return Index(positions_.size()); }
   Index num_faces() const { return Index(triangles_.size()); }

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "io/import.h"
+#include "mesh/edge_table.h"
 
 namespace gg {
 
@@ -10,7 +11,8 @@ LoadedMesh load_soup(TriangleSoup soup, const LoadOptions& options, const std::s
     throw UsageError("--weld-tolerance must be a finite number >= 0");
   LoadReport report;
   report.weld = weld_vertices(soup, options.weld_tolerance);
-  report.validation = validate(soup);
+  EdgeTable edges;
+  report.validation = validate(soup, &edges);
   const ValidationReport* final_report = &report.validation;
   ValidationReport after;
   if (options.repair && !report.validation.findings.empty()) {
@@ -18,7 +20,7 @@ LoadedMesh load_soup(TriangleSoup soup, const LoadOptions& options, const std::s
     for (const Finding& f : report.validation.findings)
       if (f.fatal && !f.repairable) throw InputError(name + ": " + report.validation.refusal());
     report.repair = repair(soup);
-    after = validate(soup);
+    after = validate(soup, &edges);
     final_report = &after;
     if (!after.usable())
       throw InputError(name + ": repair left " + after.refusal() + " (please report this mesh)");
@@ -27,6 +29,10 @@ LoadedMesh load_soup(TriangleSoup soup, const LoadOptions& options, const std::s
   for (const Finding& f : final_report->findings)
     if (!f.fatal) report.warnings.push_back(f.describe());
   try {
+    // Validation leaves its edge table behind unless it had to filter faces, and then
+    // the mesh was refused above.
+    if (edges.corner_edge.size() == soup.triangles.size() * 3)
+      return LoadedMesh{HalfedgeMesh::build(std::move(soup), edges), std::move(report)};
     return LoadedMesh{HalfedgeMesh::build(std::move(soup)), std::move(report)};
   } catch (const InputError& e) {
     // Validation passed, so this is a gap between validate() and build(): say so.

@@ -191,7 +191,7 @@ const char* defect_key(Defect d) {
   return "unknown";
 }
 
-ValidationReport validate(const TriangleSoup& soup) {
+ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
   ValidationReport report;
   auto& out = report.findings;
   const std::size_t nv = soup.positions.size();
@@ -258,7 +258,7 @@ ValidationReport validate(const TriangleSoup& soup) {
   const TriangleSoup& ws = repeated ? filtered : soup;
   auto orig_face = [&](Index f) { return repeated ? work_face[f] : f; };
   const Index wf = Index(ws.triangles.size());
-  const EdgeTable et = EdgeTable::build(ws);
+  EdgeTable et = EdgeTable::build(ws);
   const Index ne = et.num_edges();
   auto third = [&](Index h) { return ws.triangles[h / 3][(h % 3 + 2) % 3]; };
 
@@ -384,6 +384,7 @@ ValidationReport validate(const TriangleSoup& soup) {
                                  "the component of face " + std::to_string(orig_face(comps.first_face[first])) +
                                      ", " + std::to_string(comps.num_faces[first]) + " faces"));
   }
+  if (edges_out && !repeated) *edges_out = std::move(et);
   return report;
 }
 

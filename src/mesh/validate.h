@@ -79,7 +79,11 @@ struct ValidationReport {
   std::string refusal() const;
 };
 
-ValidationReport validate(const TriangleSoup& soup);
+// If `edges` is given and the soup has no face with a repeated vertex, the edge table
+// validation built is moved into it, so that HalfedgeMesh::build need not build it
+// again (the load pipeline does this).
+struct EdgeTable;
+ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges = nullptr);
 
 // Stable snake_case name of a defect for JSON ("non_manifold_edge", ...).
 const char* defect_key(Defect d);
