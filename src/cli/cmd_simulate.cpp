@@ -1,0 +1,239 @@
+// gyrogauss simulate MESH --position X,Y,Z --velocity X,Y,Z --mass M --spin-momentum L
+//     [--axial-inertia IA] [--gravity X,Y,Z] [--field face|linear|vertex|galerkin]
+//     (--time T | --crossings N) [--boundary stop|reflect] [--sample-dt DT]
+//     [-o TRAJECTORY.csv] [--json]                                     (CLI.md)
+// The spinning disk walking across the mesh (MODEL.md section 6).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "core/error.h"
+#include "dynamics/locate.h"
+#include "dynamics/walk.h"
+#include "geometry/field_model.h"
+#include "mesh/mesh_info.h"
+
+namespace gg::cli {
+namespace {
+
+// A start point farther from the mesh than this many bounding-box diagonals is refused:
+// its closest point is then meaningless as a "point near the mesh" (CLI.md).
+constexpr double kMaxStartDistanceInDiagonals = 10.0;
+
+struct SimulateArgs {
+  MeshArgs mesh;
+  std::string position, velocity, gravity, field = "face", boundary = "stop", output;
+  double mass = std::numeric_limits<double>::quiet_NaN();
+  double spin_momentum = std::numeric_limits<double>::quiet_NaN();
+  double axial_inertia = 1.0;
+  std::optional<double> time;
+  std::optional<long long> crossings;
+  std::optional<double> sample_dt;
+  bool json = false;
+};
+
+// Collects what the report needs from the walk's samples: energy error, CSV rows,
+// progress on a terminal.
+class SimulateSink final : public WalkSampleSink {
+ public:
+  SimulateSink(const WalkSurface& s, std::FILE* csv, bool progress, double t_end, std::uint64_t n_end)
+      : surface_(s), csv_(csv), progress_(progress), t_end_(t_end), n_end_(n_end),
+        started_(std::chrono::steady_clock::now()), last_(started_) {}
+
+  void on_sample(const WalkSample& sample) override {
+    const WalkState& st = sample.state;
+    const double e = surface_.energy(st);
+    if (sample.kind == SampleKind::start) {
+      energy_initial_ = e;
+      // The scale of the relative energy error: the larger of |E0| and the initial
+      // kinetic energy (never zero: the speed is positive), so a potential offset that
+      // makes E0 ~ 0 does not blow the ratio up.
+      scale_ = std::max(std::abs(e), 0.5 * surface_.disk().mass * std::norm(st.velocity));
+    }
+    max_rel_error_ = std::max(max_rel_error_, std::abs(e - energy_initial_) / scale_);
+    if (sample.kind == SampleKind::crossing || sample.kind == SampleKind::vertex) ++crossings_;
+    if (csv_) {
+      const Vec3 x = surface_.position_3d(st), v = surface_.velocity_3d(st);
+      std::fprintf(csv_, "%.17g,%.17g,%.17g,%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g\n", st.t, x.x, x.y, x.z,
+                   unsigned(st.face), v.x, v.y, v.z, st.psi, e);
+    }
+    if (progress_ && (++calls_ & 0xffff) == 0) show_progress(st.t, sample.kind == SampleKind::end);
+    if (progress_ && sample.kind == SampleKind::end && shown_) std::fprintf(stderr, "\n");
+  }
+
+  double energy_initial() const { return energy_initial_; }
+  double max_relative_energy_error() const { return max_rel_error_; }
+
+ private:
+  void show_progress(double t, bool) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(500) || now - started_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    shown_ = true;
+    double fraction = 0;
+    if (std::isfinite(t_end_) && t_end_ > 0) fraction = t / t_end_;
+    if (n_end_ != std::numeric_limits<std::uint64_t>::max()) fraction = double(crossings_) / double(n_end_);
+    std::fprintf(stderr, "\rsimulate: %5.1f%%  t = %.6g  crossings = %llu", 100.0 * fraction, t,
+                 static_cast<unsigned long long>(crossings_));
+    std::fflush(stderr);
+  }
+
+  const WalkSurface& surface_;
+  std::FILE* csv_;
+  bool progress_;
+  double t_end_;
+  std::uint64_t n_end_;
+  std::chrono::steady_clock::time_point started_, last_;
+  double energy_initial_ = 0, scale_ = 1, max_rel_error_ = 0;
+  std::uint64_t crossings_ = 0, calls_ = 0;
+  bool shown_ = false;
+};
+
+int run_simulate(const SimulateArgs& a) {
+  // Usage first (exit 2), then impossible values (exit 1), then the mesh.
+  if (a.time.has_value() == a.crossings.has_value())
+    throw UsageError("simulate needs exactly one of --time T or --crossings N");
+  const Vec3 position = parse_vec3(a.position, "--position");
+  const Vec3 velocity = parse_vec3(a.velocity, "--velocity");
+  const Vec3 gravity = a.gravity.empty() ? Vec3{} : parse_vec3(a.gravity, "--gravity");
+  const FieldModelKind kind = parse_field_model_kind(a.field);
+  const BoundaryPolicy boundary = parse_boundary_policy(a.boundary);
+  if (!(a.mass > 0) || !std::isfinite(a.mass)) throw InputError("--mass must be positive and finite");
+  if (!std::isfinite(a.spin_momentum)) throw InputError("--spin-momentum must be finite");
+  if (!(a.axial_inertia > 0) || !std::isfinite(a.axial_inertia))
+    throw InputError("--axial-inertia must be positive and finite");
+  if (a.time && !(*a.time >= 0 && std::isfinite(*a.time)))
+    throw InputError("--time must be non-negative and finite");
+  if (a.crossings && *a.crossings < 0) throw InputError("--crossings must be non-negative");
+  if (a.sample_dt && !(*a.sample_dt > 0 && std::isfinite(*a.sample_dt)))
+    throw InputError("--sample-dt must be positive and finite");
+  if (!(norm(velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+
+  const LoadedMesh m = load_mesh_args(a.mesh);
+  const MeshInfo info = mesh_info(m.mesh);
+  const FieldModel field = FieldModel::build(m.mesh, kind);
+  const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
+  const WalkSurface surface = WalkSurface::build(m.mesh, field, disk, gravity);
+  const double diagonal = norm(info.bbox_max - info.bbox_min);
+  const MeshPoint near = closest_point_on_mesh(surface.frames(), position);
+  if (near.distance > kMaxStartDistanceInDiagonals * diagonal)
+    throw InputError("--position is " + std::to_string(near.distance) + " from the mesh, more than " +
+                     std::to_string(kMaxStartDistanceInDiagonals) + " bounding-box diagonals (" +
+                     std::to_string(diagonal) + ")");
+  const WalkState start = start_state(surface, position, velocity);
+
+  WalkLimits limits;
+  if (a.time) limits.max_time = *a.time;
+  if (a.crossings) limits.max_crossings = std::uint64_t(*a.crossings);
+  // Endless-loop guard: a path at the largest speed gravity allows over the mesh crosses
+  // about speed / edge faces per unit time; allow 1e4 times that (orbits around a vertex
+  // down to ~1e-3 of the shortest edge), plus 1e7.
+  const double vmax = std::sqrt(norm2(velocity) + 2.0 * norm(gravity) * diagonal);
+  limits.crossing_cap_base = 1e7;
+  limits.crossing_cap_per_time = 1e4 * vmax / std::max(info.min_edge_length, 1e-300);
+  WalkOptions options;
+  options.boundary = boundary;
+  if (a.sample_dt) options.sample_dt = *a.sample_dt;
+
+  std::FILE* csv = nullptr;
+  if (!a.output.empty()) {
+    csv = std::fopen(a.output.c_str(), "w");
+    if (!csv) throw InputError(a.output + ": cannot open for writing");
+    std::fprintf(csv, "t,x,y,z,face,vx,vy,vz,psi,energy\n");
+  }
+  SimulateSink sink(surface, csv, isatty(2) != 0, limits.max_time, limits.max_crossings);
+  WalkResult r;
+  try {
+    r = walk(surface, start, limits, options, &sink);
+  } catch (...) {
+    if (csv) std::fclose(csv);
+    throw;
+  }
+  if (csv && std::fclose(csv) != 0) throw InputError(a.output + ": write error");
+
+  const WalkState& f = r.final;
+  const double energy_final = surface.energy(f);
+  const double speed0 = std::abs(start.velocity), speed1 = std::abs(f.velocity);
+  nlohmann::json j = {
+      {"final",
+       {{"t", f.t},
+        {"position", to_json(surface.position_3d(f))},
+        {"velocity", to_json(surface.velocity_3d(f))},
+        {"face", f.face},
+        {"psi", f.psi}}},
+      {"crossings", r.crossings},
+      {"vertex_events", r.vertex_events},
+      {"boundary_events", r.boundary_events},
+      {"stop_reason", to_string(r.stop_reason)},
+      {"energy_initial", sink.energy_initial()},
+      {"energy_final", energy_final},
+      {"max_relative_energy_error", sink.max_relative_energy_error()},
+      {"start", {{"face", start.face}, {"position", to_json(surface.position_3d(start))},
+                 {"velocity", to_json(surface.velocity_3d(start))}, {"distance_to_mesh", near.distance}}},
+      {"holonomy", f.holonomy},
+      {"speed_initial", speed0},
+      {"speed_final", speed1},
+      {"field", to_string(kind)},
+      {"boundary", to_string(boundary)},
+  };
+  if (a.json) {
+    print_json(j);
+  } else {
+    std::printf("stopped: %s at t = %.10g after %llu crossings (%llu through vertices, %llu boundary events)\n",
+                to_string(r.stop_reason), f.t, static_cast<unsigned long long>(r.crossings),
+                static_cast<unsigned long long>(r.vertex_events), static_cast<unsigned long long>(r.boundary_events));
+    const Vec3 x = surface.position_3d(f);
+    std::printf("final position (%.10g, %.10g, %.10g) in face %u, psi %.10g\n", x.x, x.y, x.z, unsigned(f.face),
+                f.psi);
+    std::printf("energy %.12g -> %.12g, max relative error %.3g\n", sink.energy_initial(), energy_final,
+                sink.max_relative_energy_error());
+  }
+  return 0;
+}
+
+void add_simulate(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<SimulateArgs>();
+  auto* sub = app.add_subcommand(
+      "simulate",
+      "Walk the spinning disk across the mesh (MODEL.md section 6): a charge L in the field of the chosen "
+      "field model, its spin angle carried by the discrete parallel transport");
+  add_mesh_args(sub, args->mesh);
+  sub->add_option("--position", args->position,
+                  "Start: X,Y,Z near the mesh; the walk starts at its closest point on the mesh (refused "
+                  "farther than 10 bounding-box diagonals)")
+      ->required();
+  sub->add_option("--velocity", args->velocity,
+                  "Start velocity X,Y,Z, projected onto the start face's plane, its length kept")
+      ->required();
+  sub->add_option("--mass", args->mass, "Mass m > 0")->required();
+  sub->add_option("--spin-momentum", args->spin_momentum, "Axial angular momentum L (the charge)")->required();
+  sub->add_option("--axial-inertia", args->axial_inertia,
+                  "Axial moment of inertia I_a > 0 (default 1): sets the spin rate L / I_a of psi only");
+  sub->add_option("--gravity", args->gravity, "Gravity vector X,Y,Z (potential -m g.x; default none)");
+  sub->add_option("--field", args->field, "Field model: face (default), linear, vertex, galerkin");
+  sub->add_option("--time", args->time, "Walk for this time T >= 0");
+  sub->add_option("--crossings", args->crossings, "Walk for N face crossings");
+  sub->add_option("--boundary", args->boundary, "At a boundary: stop (default) or reflect (specular)");
+  sub->add_option("--sample-dt", args->sample_dt, "Also sample the path every DT > 0 (closed form in the face)");
+  sub->add_option("-o,--output", args->output,
+                  "Trajectory CSV: t,x,y,z,face,vx,vy,vz,psi,energy at the start, every crossing, every sample "
+                  "and the end");
+  sub->add_flag("--json", args->json, "One JSON object on stdout");
+  sub->callback([args, &run] {
+    run = [args] { return run_simulate(*args); };
+  });
+}
+
+}  // namespace
+GG_REGISTER_COMMAND(50, add_simulate);
+}  // namespace gg::cli

@@ -1,0 +1,608 @@
+#include "dynamics/walk.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace gg {
+
+BoundaryPolicy parse_boundary_policy(const std::string& name) {
+  if (name == "stop") return BoundaryPolicy::stop;
+  if (name == "reflect") return BoundaryPolicy::reflect;
+  throw UsageError("unknown boundary policy '" + name + "' (expected stop or reflect)");
+}
+const char* to_string(BoundaryPolicy policy) { return policy == BoundaryPolicy::stop ? "stop" : "reflect"; }
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::time_limit: return "time_limit";
+    case StopReason::crossing_limit: return "crossing_limit";
+    case StopReason::boundary: return "boundary";
+    case StopReason::crossing_cap: return "crossing_cap";
+    case StopReason::stalled: return "stalled";
+    case StopReason::trapped: return "trapped";
+  }
+  return "unknown";
+}
+
+WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
+                               const Vec3& gravity) {
+  if (!(disk.mass > 0) || !std::isfinite(disk.mass)) throw InputError("the mass must be positive and finite");
+  if (!std::isfinite(disk.spin_momentum)) throw InputError("the spin momentum must be finite");
+  if (!(disk.axial_inertia > 0) || !std::isfinite(disk.axial_inertia))
+    throw InputError("the axial inertia must be positive and finite");
+  if (!is_finite(gravity)) throw InputError("the gravity vector must be finite");
+  WalkSurface s;
+  s.mesh_ = &mesh;
+  s.field_ = &field;
+  s.frames_ = FaceFrames::build(mesh);
+  s.transport_ = FaceTransport::build(mesh, s.frames_);
+  s.disk_ = disk;
+  s.gravity_ = gravity;
+  s.has_gravity_ = norm2(gravity) > 0;
+  const Index nf = mesh.num_faces();
+  s.faces_.resize(nf);
+  s.crossings_.resize(3 * std::size_t(nf));
+  s.corner_angle_.resize(3 * std::size_t(nf));
+  s.vertex_angle_sum_.assign(mesh.num_vertices(), 0.0);
+  for (Index f = 0; f < nf; ++f) {
+    WalkFace& w = s.faces_[f];
+    double diameter = 0;
+    for (int i = 0; i < 3; ++i) {
+      w.corner[i] = s.frames_.corner(f, i);
+    }
+    for (int i = 0; i < 3; ++i) {
+      const Complex e = w.corner[(i + 1) % 3] - w.corner[i];
+      w.edge_len[i] = std::abs(e);
+      w.inv_edge_len[i] = 1.0 / w.edge_len[i];
+      w.edge_dir[i] = w.edge_len[i] > 0 ? e / w.edge_len[i] : Complex(0, 0);
+      diameter = std::max(diameter, w.edge_len[i]);
+      // Corner angle by atan2(|a x b|, a.b) (MODEL.md section 3), in the face plane.
+      const Complex a = e, b = w.corner[(i + 2) % 3] - w.corner[i];
+      const double angle = std::atan2(std::abs(a.real() * b.imag() - a.imag() * b.real()),
+                                      a.real() * b.real() + a.imag() * b.imag());
+      s.corner_angle_[3 * f + Index(i)] = angle;
+      s.vertex_angle_sum_[mesh.triangle(f)[i]] += angle;
+    }
+    w.diameter = diameter;
+    // omega = L B_f / m (MODEL.md section 4); the face mean for linear / galerkin too,
+    // where it is only used as a scale.
+    w.cyclotron_frequency = disk.spin_momentum * field.face_mean(f) / disk.mass;
+    // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
+    // omega to 0 keeps 1/omega finite where it is used.
+    if (std::abs(w.cyclotron_frequency) < 1e-290) w.cyclotron_frequency = 0;
+    w.inv_cyclotron_frequency = 1.0 / w.cyclotron_frequency;
+    w.acceleration = s.frames_.vector_to_2d(f, gravity);
+    for (int i = 0; i < 3; ++i) {
+      const Index h = 3 * f + Index(i);
+      WalkCrossing& c = s.crossings_[h];
+      const Index t = mesh.twin(h);
+      if (mesh.is_boundary_halfedge(t)) {
+        c = {Complex(1, 0), 0.0, kInvalidIndex};
+      } else {
+        c = {s.transport_.rotation(h), principal_angle(s.transport_.rotation(h)), t};
+      }
+    }
+  }
+  return s;
+}
+
+double WalkSurface::energy(const WalkState& st) const {
+  const Vec3 v = velocity_3d(st);
+  return 0.5 * disk_.mass * norm2(v) - disk_.mass * dot(gravity_, position_3d(st));
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The first meeting of the in-face path with an edge; edge = -1 if there is none.
+struct FaceExit {
+  double t = kInf;
+  int edge = -1;
+  Complex position, velocity;
+};
+
+// Signed distance of p to edge i, positive inside (the face is counter-clockwise).
+inline double edge_distance(const WalkFace& F, int i, Complex p) {
+  const Complex r = p - F.corner[i];
+  return F.edge_dir[i].real() * r.imag() - F.edge_dir[i].imag() * r.real();  // Im(conj(dir) r)
+}
+// Inward normal component of a vector.
+inline double inward_component(const WalkFace& F, int i, Complex w) {
+  return F.edge_dir[i].real() * w.imag() - F.edge_dir[i].imag() * w.real();
+}
+// The distance used for the exit search: zero on the edges we stand on (mask), and never
+// negative (rounding can put a point 1e-17 outside; a negative d0 would hide the root).
+inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask) {
+  return (mask >> i) & 1u ? 0.0 : std::max(0.0, edge_distance(F, i, p));
+}
+// A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
+// through it, and never right after a vertex (the straightest direction points inside).
+inline bool zero_root_exits(double inward_speed, bool at_vertex) { return !at_vertex && inward_speed < 0; }
+
+// atan2(n, d) for n >= 0. A face is usually a short arc of the orbit (phi/2 = n/d below
+// 1e-2): there the series of atan to x^7 is exact to rounding (the next term is x^9/9,
+// relative 1e-17), which is cheaper than the library call.
+inline double half_angle(double n, double d) {
+  if (d > 0 && n < 1e-2 * d) {
+    const double x = n / d, x2 = x * x;
+    return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0))));
+  }
+  return std::atan2(n, d);
+}
+
+// Circular arc, omega != 0, no acceleration (MODEL.md section 9). Along edge i with
+// z = conj(dir_i) v0 and phi = |omega| t:  |omega| d(phi) = |omega| d0 + P sin(phi) +
+// Q (1 - cos(phi)), P = Im z (inward speed), Q = sign(omega) Re z. With s = tan(phi/2):
+//     (|omega| d0 + 2Q) s^2 + 2P s + |omega| d0 = 0,
+// solved by the stable formula; each root s = num/den becomes the half-angle vector
+// (sign(num) den, |num|) of phi/2 in [0, pi), roots compared by cross products (one
+// atan2, for the winner only).
+FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsigned mask) {
+  const bool at_vertex = std::popcount(mask) >= 2;
+  const double Om = std::abs(omega);
+  const double sigma = omega > 0 ? 1.0 : -1.0;
+  // The best root so far as its half-angle vector (d, n), n >= 0: angles in [0, pi] are
+  // ordered by the sign of the cross product, so no division and no atan2 per root.
+  double best_num = 0, best_den = 0;
+  int best = -1;
+  for (int i = 0; i < 3; ++i) {
+    const Complex dir = F.edge_dir[i];
+    const double zr = dir.real() * v0.real() + dir.imag() * v0.imag();  // conj(dir) v0
+    const double zi = dir.real() * v0.imag() - dir.imag() * v0.real();
+    const double P = zi, Q = sigma * zr;
+    const bool on_edge = (mask >> i) & 1u;
+    const double C = on_edge ? 0.0 : std::max(0.0, edge_distance(F, i, p0)) * Om;
+    const double A = C + 2.0 * Q;
+    const double disc = P * P - A * C;
+    if (disc < 0) continue;  // the circle misses the edge's line
+    // On the entry edge C = 0 and sqrt(disc) = |P| exactly: no square root needed.
+    const double q = -(P + std::copysign(on_edge ? std::abs(P) : std::sqrt(disc), P));
+    const double roots[2][2] = {{q, A}, {C, q}};  // s = q/A and s = C/q
+    for (const auto& r : roots) {
+      const double num = r[0], den = r[1];
+      double n, d;
+      if (num == 0) {
+        if (den == 0 || !zero_root_exits(P, at_vertex)) continue;
+        n = 0, d = 1;  // phi = 0
+      } else {
+        n = std::abs(num), d = num > 0 ? den : -den;
+      }
+      // Earlier than the best: angle(d, n) < angle(best_den, best_num).
+      if (best < 0 || best_den * n - best_num * d < 0) best_num = n, best_den = d, best = i;
+    }
+  }
+  FaceExit x;
+  if (best < 0) return x;  // a full circle inside the face
+  x.edge = best;
+  // e^{i phi} - 1 = 2 i sin(phi/2) e^{i phi/2}, from the half-angle vector (d, n).
+  const double r2 = best_den * best_den + best_num * best_num;
+  const double k = 2.0 * best_num / r2;
+  // D = e^{i omega t} - 1 (omega t = sigma phi).
+  const Complex D(-k * best_num, sigma * k * best_den);
+  x.t = 2.0 * half_angle(best_num, best_den) * std::abs(F.inv_cyclotron_frequency);
+  // p = p0 + v0 D / (i omega) = p0 - i v0 D / omega.
+  const Complex vD = v0 * D;
+  x.position = p0 + Complex(vD.imag(), -vD.real()) * F.inv_cyclotron_frequency;
+  x.velocity = v0 + vD;
+  return x;
+}
+
+// Straight line (no field, no acceleration): d(t) = d0 + P t.
+FaceExit line_exit(const WalkFace& F, Complex p0, Complex v0, unsigned mask) {
+  const bool at_vertex = std::popcount(mask) >= 2;
+  FaceExit x;
+  for (int i = 0; i < 3; ++i) {
+    const double P = inward_component(F, i, v0);
+    if (!(P < 0)) continue;
+    const double d0 = start_distance(F, i, p0, mask);
+    if (d0 == 0 && !zero_root_exits(P, at_vertex)) continue;
+    const double t = d0 / -P;
+    if (t < x.t) x.t = t, x.edge = i;
+  }
+  if (x.edge >= 0) x.position = p0 + v0 * x.t, x.velocity = v0;
+  return x;
+}
+
+// Parabola (no field, constant acceleration a): d(t) = d0 + P t + alpha t^2 / 2, roots
+// by the stable quadratic formula.
+FaceExit parabola_exit(const WalkFace& F, Complex p0, Complex v0, Complex a, unsigned mask) {
+  const bool at_vertex = std::popcount(mask) >= 2;
+  FaceExit x;
+  for (int i = 0; i < 3; ++i) {
+    const double P = inward_component(F, i, v0);
+    const double alpha = inward_component(F, i, a);
+    const double d0 = start_distance(F, i, p0, mask);
+    double cand[2] = {kInf, kInf};
+    if (alpha == 0) {
+      if (P < 0) cand[0] = d0 / -P;
+    } else {
+      const double disc = P * P - 2.0 * alpha * d0;
+      if (disc < 0) continue;
+      const double q = -0.5 * (P + std::copysign(std::sqrt(disc), P));
+      if (q != 0) cand[0] = 2.0 * q / alpha, cand[1] = d0 / q;
+      else if (alpha < 0) cand[0] = 0;  // tangent at the start and pulled out
+    }
+    for (double t : cand) {
+      if (!(t >= 0) || t == kInf) continue;
+      if (t == 0 && !(d0 == 0 && (P < 0 || (P == 0 && alpha < 0)) && !at_vertex)) continue;
+      if (t < x.t) x.t = t, x.edge = i;
+    }
+  }
+  if (x.edge >= 0) x.position = p0 + v0 * x.t + 0.5 * a * x.t * x.t, x.velocity = v0 + a * x.t;
+  return x;
+}
+
+// Largest s such that a distance d >= 0 with rate dd and |d''| <= acc cannot reach 0
+// within s: the positive root of d + dd s - acc s^2 / 2.
+inline double safe_step(double d, double dd, double acc) {
+  if (acc == 0) return dd < 0 ? d / -dd : kInf;
+  const double r = std::sqrt(dd * dd + 2.0 * acc * d);
+  return dd <= 0 ? 2.0 * d / (r - dd) : (dd + r) / acc;
+}
+
+// The first exit of a general in-face path (trochoid or numerically integrated). Motion
+// provides at(t) -> InFaceState and window_end(t): the end of the interval on which at()
+// may be called once t is reached (dense output), kInf for a closed form. Steps are the
+// safe steps above (no edge can be skipped), floored at 1e-9 of the face's crossing time
+// (a grazing dip shallower than ~acc h_min^2 / 8 could be missed there), then each
+// bracketed sign change is polished by toms748.
+template <class Motion>
+FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v0, unsigned mask, double acc,
+                        double vmax, double t_max) {
+  const bool at_vertex = std::popcount(mask) >= 2;
+  double t = 0, d[3];
+  Complex v = v0;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = start_distance(F, i, p0, mask);
+    if (d[i] == 0 && zero_root_exits(inward_component(F, i, v0), at_vertex)) {
+      FaceExit x;
+      x.t = 0, x.edge = i, x.position = p0, x.velocity = v0;
+      return x;
+    }
+  }
+  const double h_min = 1e-9 * F.diameter / vmax;
+  for (int iter = 0; iter < 1000000 && t < t_max; ++iter) {
+    // Per edge: no crossing before the safe step; a crossing for sure by the root of the
+    // upper bound d + d' s + acc s^2 / 2. If the edge that must be crossed soonest is
+    // reached before any other edge can be, step straight to that bound: its sign change
+    // is then bracketed in one step.
+    double safe[3], sure[3];
+    for (int i = 0; i < 3; ++i) {
+      const double dd = inward_component(F, i, v);
+      safe[i] = safe_step(d[i], dd, acc);
+      const double disc = dd * dd - 2.0 * acc * d[i];
+      sure[i] = dd < 0 && disc >= 0 ? 2.0 * d[i] / (std::sqrt(disc) - dd) : kInf;
+    }
+    const int first = int(std::min_element(sure, sure + 3) - sure);
+    double s = std::max(std::min({safe[0], safe[1], safe[2]}), h_min);
+    if (sure[first] < kInf && sure[first] <= safe[(first + 1) % 3] && sure[first] <= safe[(first + 2) % 3])
+      s = std::max(s, sure[first] * (1 + 1e-9));
+    const double t1 = std::min({t + s, motion.window_end(t), t_max});
+    const InFaceState s1 = motion.at(t1);
+    double d1[3];
+    int best = -1;
+    double best_t = kInf;
+    for (int i = 0; i < 3; ++i) {
+      d1[i] = edge_distance(F, i, s1.position);
+      if (!(d1[i] < 0)) continue;
+      auto f = [&](double tau) { return edge_distance(F, i, motion.at(tau).position); };
+      double lo = t, flo = d[i];
+      if (flo <= 0) {  // standing on the edge at t: find a point inside the bracket
+        lo = t1;
+        for (int k = 1; k <= 60; ++k) {
+          const double tk = t + (t1 - t) * std::ldexp(1.0, -k);
+          const double fk = f(tk);
+          if (fk > 0) { lo = tk, flo = fk; break; }
+        }
+        if (lo == t1) { best_t = t, best = i; continue; }  // outside from the start
+      }
+      boost::uintmax_t max_iter = 200;
+      const auto r = boost::math::tools::toms748_solve(f, lo, t1, flo, d1[i],
+                                                       boost::math::tools::eps_tolerance<double>(52), max_iter);
+      // The end of the bracket still inside or on the edge: the first point reached.
+      const double root = f(r.first) >= 0 ? r.first : r.second;
+      if (root < best_t) best_t = root, best = i;
+    }
+    if (best >= 0) {
+      const InFaceState e = motion.at(best_t);
+      FaceExit x;
+      x.t = best_t, x.edge = best, x.position = e.position, x.velocity = e.velocity;
+      return x;
+    }
+    t = t1, v = s1.velocity;
+    for (int i = 0; i < 3; ++i) d[i] = std::max(0.0, d1[i]);
+  }
+  return {};
+}
+
+// Closed-form trochoid (constant field, constant acceleration).
+struct TrochoidMotion {
+  Complex p0, v0, a;
+  double omega;
+  double window_end(double) const { return kInf; }
+  InFaceState at(double t) const { return cyclotron_motion(p0, v0, a, omega, t); }
+};
+
+// Barycentric coordinates (b1, b2) of a point of face F: distances to the opposite edges
+// over the altitudes.
+inline std::pair<double, double> barycentric12(const WalkFace& F, Complex p) {
+  const Complex e0 = F.corner[1] - F.corner[0], e2 = F.corner[2] - F.corner[0];
+  const double twice_area = e0.real() * e2.imag() - e0.imag() * e2.real();
+  return {edge_distance(F, 2, p) * F.edge_len[2] / twice_area, edge_distance(F, 0, p) * F.edge_len[0] / twice_area};
+}
+
+// The in-face ODE of a linearly varying field (linear, galerkin):
+//     dp/dt = v,  dv/dt = i (L k(p) / m) v + a,
+// by runge_kutta_dopri5 with dense output, abs and rel tolerance 1e-12 (the speed drift
+// per face is of that order; it is reported, not corrected).
+struct OdeMotion {
+  using State = std::array<double, 4>;  // px, py, vx, vy
+  using Stepper = boost::numeric::odeint::dense_output_runge_kutta<
+      boost::numeric::odeint::controlled_runge_kutta<boost::numeric::odeint::runge_kutta_dopri5<State>>>;
+  static constexpr double kTolerance = 1e-12;
+
+  const WalkFace* F;
+  const double* corner_field;  // three corner values
+  double coupling;             // L / m
+  Complex a;
+  Stepper stepper;
+
+  OdeMotion(const WalkFace& face, const double* corners, double l_over_m, Complex accel, Complex p0, Complex v0)
+      : F(&face), corner_field(corners), coupling(l_over_m), a(accel),
+        stepper(boost::numeric::odeint::make_dense_output(kTolerance, kTolerance,
+                                                          boost::numeric::odeint::runge_kutta_dopri5<State>())) {
+    const double speed = std::abs(v0) + 1e-300;
+    stepper.initialize(State{p0.real(), p0.imag(), v0.real(), v0.imag()}, 0.0, 0.05 * face.diameter / speed);
+  }
+  void operator()(const State& x, State& dx, double) const {
+    const auto [b1, b2] = barycentric12(*F, Complex(x[0], x[1]));
+    const double k = corner_field[0] + b1 * (corner_field[1] - corner_field[0]) + b2 * (corner_field[2] - corner_field[0]);
+    const double w = coupling * k;
+    dx = {x[2], x[3], -w * x[3] + a.real(), w * x[2] + a.imag()};
+  }
+  double window_end(double t) {
+    while (stepper.current_time() <= t) stepper.do_step(std::ref(*this));
+    return stepper.current_time();
+  }
+  InFaceState at(double t) {
+    State x;
+    stepper.calc_state(t, x);
+    return {Complex(x[0], x[1]), Complex(x[2], x[3])};
+  }
+};
+
+// Bounds of the in-face motion for the safe steps: the speed by energy conservation
+// (|v|^2 <= |v0|^2 + 2 |a| diameter), the acceleration |omega|max vmax + |a|.
+struct MotionBounds {
+  double vmax, acc;
+};
+inline MotionBounds motion_bounds(const WalkFace& F, double max_abs_omega, Complex v0, Complex a) {
+  const double vmax = std::sqrt(std::norm(v0) + 2.0 * std::abs(a) * F.diameter) * (1 + 1e-12);
+  return {vmax, max_abs_omega * vmax + std::abs(a)};
+}
+
+double max_abs_omega(const WalkSurface& S, Index f) {
+  const double* c = S.field().face_corners(f);
+  const double kmax = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])});
+  return std::abs(S.disk().spin_momentum / S.disk().mass) * kmax;
+}
+
+// The exit from the current face: the solver the field model and gravity call for.
+FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, double t_max) {
+  const WalkFace& F = S.face(st.face);
+  const Complex a = F.acceleration;
+  const bool accelerated = a != Complex(0.0, 0.0);
+  if (S.field().constant_in_face()) {
+    const double omega = F.cyclotron_frequency;
+    if (!accelerated) return omega == 0 ? line_exit(F, st.position, st.velocity, mask)
+                                        : arc_exit(F, st.position, st.velocity, omega, mask);
+    if (omega == 0) return parabola_exit(F, st.position, st.velocity, a, mask);
+    TrochoidMotion m{st.position, st.velocity, a, omega};
+    const MotionBounds b = motion_bounds(F, std::abs(omega), st.velocity, a);
+    return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
+  }
+  const double* corners = S.field().face_corners(st.face);
+  OdeMotion m(F, corners, S.disk().spin_momentum / S.disk().mass, a, st.position, st.velocity);
+  const MotionBounds b = motion_bounds(F, max_abs_omega(S, st.face), st.velocity, a);
+  return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
+}
+
+// Straightest continuation through interior vertex `corner` of the state's face
+// (Polthier & Schmies 1998): measured counter-clockwise around the vertex from the
+// reversed incoming direction, leave at half the total angle theta_v. Always measured
+// counter-clockwise, so the side taken never depends on rounding. psi keeps its angle to
+// the velocity. Returns the new entry mask (the two edges at the vertex).
+unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
+  const HalfedgeMesh& mesh = S.mesh();
+  const Index v = mesh.triangle(st.face)[corner];
+  const WalkFace& F = S.face(st.face);
+  Index h = 3 * st.face + Index(corner);
+  const double speed = std::abs(st.velocity);
+  const Complex back = -st.velocity / speed;
+  double beta = std::arg(back * std::conj(F.edge_dir[corner]));
+  beta = std::clamp(beta, 0.0, S.corner_angle(h));
+  double r = 0.5 * S.vertex_angle_sum(v) + beta;  // from the first edge of the current corner
+  double turned = 0;
+  Complex rot(1.0, 0.0);
+  for (int guard = 0; guard < 100000 && r > S.corner_angle(h); ++guard) {
+    r -= S.corner_angle(h);
+    const Index hp = mesh.prev(h);  // from the corner's second edge into the next face ccw
+    const WalkCrossing& c = S.crossing(hp);
+    turned += c.angle;
+    rot *= c.rotation;
+    h = c.twin;
+  }
+  const Index g = h / 3;
+  const int j = int(h % 3);
+  const Complex v_in_g = rot * st.velocity;  // the incoming velocity transported ccw
+  const Complex v_out = speed * S.face(g).edge_dir[j] * std::polar(1.0, r);
+  const double delta = std::arg(v_out / v_in_g);
+  st.psi += turned + delta;
+  st.holonomy += turned + delta;
+  st.face = g;
+  st.position = S.face(g).corner[j];
+  st.velocity = v_out;
+  return (1u << j) | (1u << ((j + 2) % 3));
+}
+
+}  // namespace
+
+WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau) {
+  WalkState out = st;
+  const WalkFace& F = S.face(st.face);
+  InFaceState e;
+  if (S.field().constant_in_face()) {
+    e = cyclotron_motion(st.position, st.velocity, F.acceleration, F.cyclotron_frequency, tau);
+  } else {
+    OdeMotion m(F, S.field().face_corners(st.face), S.disk().spin_momentum / S.disk().mass, F.acceleration,
+                st.position, st.velocity);
+    while (m.stepper.current_time() < tau) m.stepper.do_step(std::ref(m));
+    e = m.at(tau);
+  }
+  out.position = e.position;
+  out.velocity = e.velocity;
+  out.t = st.t + tau;
+  out.psi = st.psi + S.disk().spin_rate() * tau;
+  return out;
+}
+
+namespace {
+
+// The walk is memory-bound on large meshes (the next face's record is a cache miss):
+// start loading the three neighbours while the exit is being computed.
+inline void prefetch_neighbours(const WalkSurface& S, Index f) {
+  for (int i = 0; i < 3; ++i) {
+    const Index t = S.crossing(3 * f + Index(i)).twin;
+    if (t == kInvalidIndex) continue;
+    const char* p = reinterpret_cast<const char*>(&S.face(t / 3));
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + 128);
+    __builtin_prefetch(&S.crossing(t - t % 3));
+  }
+}
+
+// What leaving the face through an edge (or its end vertex) did.
+enum class FaceChange { crossed_edge, passed_vertex, reflected, stopped };
+
+// The disk stands at the exit point on edge e of its face: cross into the neighbour by
+// the edge's transport map (MODEL.md section 5), go straight on through a vertex
+// (Polthier-Schmies), or meet the boundary (stop / reflect). Updates the state and the
+// entry mask (the new face's edges the disk stands on).
+FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOptions& options, unsigned& mask) {
+  const HalfedgeMesh& mesh = S.mesh();
+  const WalkFace& F = S.face(st.face);
+  // Where on the edge: lambda in [0, 1] from corner e to corner e+1.
+  const double lambda =
+      std::clamp((std::conj(F.edge_dir[e]) * (st.position - F.corner[e])).real() * F.inv_edge_len[e], 0.0, 1.0);
+  const int corner =
+      lambda < options.vertex_tolerance ? e : (lambda > 1.0 - options.vertex_tolerance ? (e + 1) % 3 : -1);
+  if (corner >= 0) {  // through a vertex
+    st.position = F.corner[corner];
+    if (!mesh.is_boundary_vertex(mesh.triangle(st.face)[corner])) {
+      mask = pass_vertex(S, st, corner);
+      return FaceChange::passed_vertex;
+    }
+    if (options.boundary == BoundaryPolicy::stop) return FaceChange::stopped;
+    st.velocity = -st.velocity;  // a boundary corner sends the disk back the way it came
+    mask = (1u << corner) | (1u << ((corner + 2) % 3));
+    return FaceChange::reflected;
+  }
+  const WalkCrossing& c = S.crossing(3 * st.face + Index(e));
+  if (c.twin == kInvalidIndex) {  // a boundary edge
+    st.position = F.corner[e] + lambda * (F.corner[(e + 1) % 3] - F.corner[e]);
+    if (options.boundary == BoundaryPolicy::stop) return FaceChange::stopped;
+    // Specular reflection: flip the velocity's component along the inward normal i dir.
+    st.velocity -= 2.0 * inward_component(F, e, st.velocity) * (Complex(0.0, 1.0) * F.edge_dir[e]);
+    mask = 1u << e;
+    return FaceChange::reflected;
+  }
+  // Discrete parallel transport into the neighbour g: the same point of the edge (at
+  // lambda from g's corner j+1, which is f's corner e), the velocity and the spin's
+  // reference direction rotated by rho_h.
+  const int j = int(c.twin % 3);
+  const WalkFace& G = S.face(c.twin / 3);
+  const Complex from = G.corner[(j + 1) % 3];
+  st.position = from + lambda * (G.corner[j] - from);
+  st.velocity = c.rotation * st.velocity;
+  st.psi += c.angle;
+  st.holonomy += c.angle;
+  st.face = c.twin / 3;
+  mask = 1u << j;
+  return FaceChange::crossed_edge;
+}
+
+}  // namespace
+
+// The walk (MODEL.md section 6), one face per iteration: find the exit (section 9), emit
+// the samples on the way, move to the exit with psi growing at omega_a (section 4), then
+// leave the face (transport, vertex or boundary).
+WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
+                WalkSampleSink* sink) {
+  if (start.face >= S.mesh().num_faces()) throw InputError("walk: start face out of range");
+  if (!(std::abs(start.velocity) > 0) || !std::isfinite(std::abs(start.velocity)))
+    throw InputError("walk: the start velocity must be non-zero and finite");
+  if (!(limits.max_time >= 0)) throw InputError("walk: the time limit must be non-negative");
+  const double omega_a = S.disk().spin_rate();
+  const double dt_sample = options.sample_dt > 0 ? options.sample_dt : kInf;
+  WalkResult res;
+  WalkState st = start;
+  unsigned mask = 0;  // edges of the current face the disk stands on (none at the start)
+  int zero_time_run = 0;
+  double next_sample = dt_sample;
+  auto emit = [&](SampleKind kind, const WalkState& s) {
+    if (sink) sink->on_sample({kind, s});
+  };
+  auto finish = [&](StopReason reason) {
+    res.final = st;
+    res.stop_reason = reason;
+    emit(SampleKind::end, st);
+    return res;
+  };
+  emit(SampleKind::start, st);
+  if (limits.max_crossings == 0) return finish(StopReason::crossing_limit);
+  for (;;) {
+    prefetch_neighbours(S, st.face);
+    const double remaining = limits.max_time - st.t;
+    const FaceExit x = find_exit(S, st, mask, remaining);
+    const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
+    if (sink && span < kInf)
+      for (; next_sample < st.t + span; next_sample += dt_sample)
+        emit(SampleKind::interval, advance_in_face(S, st, next_sample - st.t));
+    if (x.edge < 0 || !(x.t <= remaining)) {  // the limit comes first, or no exit at all
+      if (remaining == kInf) return finish(StopReason::trapped);
+      st = advance_in_face(S, st, remaining);
+      st.t = limits.max_time;
+      return finish(StopReason::time_limit);
+    }
+    // To the exit point: the in-face motion of section 4, psi at the spin rate.
+    st.t += x.t;
+    st.psi += omega_a * x.t;
+    st.position = x.position;
+    st.velocity = x.velocity;
+    zero_time_run = x.t > 0 ? 0 : zero_time_run + 1;
+    if (zero_time_run > limits.max_zero_time_crossings) return finish(StopReason::stalled);
+
+    SampleKind kind = SampleKind::crossing;
+    switch (leave_face(S, st, x.edge, options, mask)) {
+      case FaceChange::crossed_edge: ++res.crossings; break;
+      case FaceChange::passed_vertex: ++res.crossings, ++res.vertex_events, kind = SampleKind::vertex; break;
+      case FaceChange::reflected: ++res.boundary_events, kind = SampleKind::boundary; break;
+      case FaceChange::stopped: ++res.boundary_events; return finish(StopReason::boundary);
+    }
+    emit(kind, st);
+    if (res.crossings >= limits.max_crossings) return finish(StopReason::crossing_limit);
+    if (double(res.crossings) > limits.crossing_cap_base + limits.crossing_cap_per_time * st.t)
+      return finish(StopReason::crossing_cap);
+  }
+}
+
+}  // namespace gg

@@ -1,0 +1,218 @@
+// Face crossings per second of the walk (MODEL.md section 6) on a 1.3M-face icosphere
+// (level 8), one core: L = 0 (straightest geodesics), the face model with L != 0
+// (circular arcs), and with gravity (trochoids); the face model also on a 20k-face mesh
+// that fits in cache (the walk turns out compute-bound). In the same run, a naive baseline:
+// fixed-step RK4 of the 3D equation m dv/dt = L B_f n x v + m g_t inside the current
+// face, the position projected back onto the mesh by a closest-point query over the
+// current face's one-ring after every step, the velocity carried to a new face by the
+// rotation about the shared edge and re-projected. Its step is halved until it matches
+// the exact walk to 1e-6 after 1000 crossings (or the step is 1e-5 of an edge); its
+// crossings per second and the ratio are reported as counters. Rates are per CPU second
+// (the benchmark's CPU time; std::clock for the baseline): per core, whatever the load.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <vector>
+
+#include "dynamics/locate.h"
+#include "dynamics/walk.h"
+#include "geometry/field_model.h"
+#include "mesh/halfedge_mesh.h"
+#include "surfaces/surface.h"
+
+namespace {
+
+using namespace gg;
+
+struct World {
+  HalfedgeMesh mesh;
+  FieldModel field;
+  std::vector<std::vector<Index>> one_ring;  // faces sharing a vertex with each face (baseline)
+};
+
+World& world() {
+  static std::unique_ptr<World> w = [] {
+    auto p = std::make_unique<World>();
+    p->mesh = HalfedgeMesh::build(unit_icosphere(8));
+    p->field = FieldModel::build(p->mesh, FieldModelKind::face);
+    return p;
+  }();
+  return *w;
+}
+
+void build_one_ring(World& w) {
+  if (!w.one_ring.empty()) return;
+  const HalfedgeMesh& m = w.mesh;
+  std::vector<std::vector<Index>> vfaces(m.num_vertices());
+  for (Index f = 0; f < m.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i) vfaces[m.triangle(f)[i]].push_back(f);
+  w.one_ring.resize(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    auto& r = w.one_ring[f];
+    for (int i = 0; i < 3; ++i) r.insert(r.end(), vfaces[m.triangle(f)[i]].begin(), vfaces[m.triangle(f)[i]].end());
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+  }
+}
+
+const Vec3 kStart = normalized(Vec3{0.3, -0.5, 0.8});
+const Vec3 kVelocity{0.9, 0.4, 0.1};
+
+void run_walk(benchmark::State& state, double L, Vec3 gravity) {
+  World& w = world();
+  const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, gravity);
+  const WalkState start = start_state(S, kStart, kVelocity);
+  WalkLimits lim;
+  lim.max_crossings = 1000000;
+  std::uint64_t total = 0;
+  for (auto _ : state) {
+    const WalkResult r = walk(S, start, lim, WalkOptions{});
+    benchmark::DoNotOptimize(r.final.position);
+    total += r.crossings;
+  }
+  state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
+}
+
+// The same on a 20480-face icosphere (level 5, whose walk arrays fit in L2): the
+// difference to the big mesh is the cost of cache misses.
+void BM_WalkFaceModelSmallMesh(benchmark::State& state) {
+  const HalfedgeMesh mesh = HalfedgeMesh::build(unit_icosphere(5));
+  const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+  const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.7, 1.0}, {});
+  const WalkState start = start_state(S, kStart, kVelocity);
+  WalkLimits lim;
+  lim.max_crossings = 1000000;
+  std::uint64_t total = 0;
+  for (auto _ : state) {
+    const WalkResult r = walk(S, start, lim, WalkOptions{});
+    benchmark::DoNotOptimize(r.final.position);
+    total += r.crossings;
+  }
+  state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
+}
+
+void BM_WalkGeodesicL0(benchmark::State& s) { run_walk(s, 0.0, {}); }
+void BM_WalkFaceModel(benchmark::State& s) { run_walk(s, 0.7, {}); }
+void BM_WalkFaceModelGravity(benchmark::State& s) { run_walk(s, 0.7, {0, 0, -1}); }
+
+// ---- the naive baseline ---------------------------------------------------------------
+
+struct Baseline {
+  const World& w;
+  const WalkSurface& S;
+  double coupling;  // L / m
+  Vec3 g;
+
+  // Closest point on the one-ring of face f; returns the face.
+  Index project(Index f, Vec3& x) const {
+    MeshPoint best;
+    best.distance = 1e300;
+    for (Index h : w.one_ring[f]) {
+      const MeshPoint m = closest_point_on_face(S.frames(), h, x);
+      if (m.distance < best.distance) best = m;
+    }
+    x = best.point;
+    return best.face;
+  }
+  // Runs until `crossings` face changes; returns the time and final position.
+  std::uint64_t run(Vec3 x, Vec3 v, Index f, double dt, std::uint64_t crossings, double max_time, Vec3* out,
+                    double* t_out) const {
+    std::uint64_t n = 0;
+    double t = 0;
+    while (n < crossings && t < max_time) {
+      const Vec3 nf = S.frames().normal(f);
+      const double omega = coupling * w.field.face_mean(f);
+      const Vec3 gt = g - dot(g, nf) * nf;
+      auto acc = [&](const Vec3& u) { return omega * cross(nf, u) + gt; };
+      const double h = std::min(dt, max_time - t);
+      const Vec3 k1v = acc(v), k1x = v;
+      const Vec3 k2v = acc(v + 0.5 * h * k1v), k2x = v + 0.5 * h * k1v;
+      const Vec3 k3v = acc(v + 0.5 * h * k2v), k3x = v + 0.5 * h * k2v;
+      const Vec3 k4v = acc(v + h * k3v), k4x = v + h * k3v;
+      x += (h / 6) * (k1x + 2 * k2x + 2 * k3x + k4x);
+      v += (h / 6) * (k1v + 2 * k2v + 2 * k3v + k4v);
+      t += h;
+      const Index g2 = project(f, x);
+      if (g2 != f) {
+        // Carry v into the new face: rotate about the normals' cross axis (unfolding).
+        const Vec3 n2 = S.frames().normal(g2);
+        const Vec3 axis = cross(nf, n2);
+        const double s = norm(axis), c = dot(nf, n2);
+        if (s > 0) {
+          const Vec3 k = axis / s;
+          v = v * c + cross(k, v) * s + k * dot(k, v) * (1 - c);
+        }
+        const double speed = norm(v);
+        v -= dot(v, n2) * n2;
+        v = v * (speed / norm(v));
+        f = g2;
+        ++n;
+      }
+    }
+    *out = x;
+    *t_out = t;
+    return n;
+  }
+};
+
+void BM_NaiveRk4Baseline(benchmark::State& state) {
+  World& w = world();
+  build_one_ring(w);
+  const double L = 0.7;
+  const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, {});
+  const WalkState start = start_state(S, kStart, kVelocity);
+  // The exact walk: time and position after 1000 crossings.
+  WalkLimits lim;
+  lim.max_crossings = 1000;
+  const WalkResult exact = walk(S, start, lim, WalkOptions{});
+  const Vec3 x_exact = S.position_3d(exact.final);
+  Baseline b{w, S, L, {}};
+  const Vec3 x0 = S.position_3d(start), v0 = S.velocity_3d(start);
+  const double edge = S.face(start.face).diameter, speed = norm(v0);
+  double dt = 0.1 * edge / speed, err = 1e300;
+  for (;;) {
+    Vec3 x;
+    double t;
+    b.run(x0, v0, start.face, dt, ~0ull, exact.final.t, &x, &t);
+    err = norm(x - x_exact);
+    if (err < 1e-6 || dt < 1e-5 * edge / speed) break;
+    dt *= 0.5;
+  }
+  std::uint64_t total = 0;
+  double naive_secs = 0;
+  for (auto _ : state) {
+    Vec3 x;
+    double t;
+    const std::clock_t c0 = std::clock();
+    total += b.run(x0, v0, start.face, dt, 1000, 1e300, &x, &t);
+    naive_secs += double(std::clock() - c0) / CLOCKS_PER_SEC;
+    benchmark::DoNotOptimize(x);
+  }
+  state.counters["crossings_per_second"] = double(total) / naive_secs;  // CPU time, one core
+  state.counters["steps_per_edge"] = edge / (speed * dt);
+  state.counters["error_after_1000"] = err;
+  // The exact walk's rate on the same problem, for the ratio.
+  lim.max_crossings = 1000000;
+  walk(S, start, lim, WalkOptions{});  // warm the caches as the other benchmarks are
+  const std::clock_t t0 = std::clock();
+  const WalkResult r = walk(S, start, lim, WalkOptions{});
+  const double secs = double(std::clock() - t0) / CLOCKS_PER_SEC;
+  const double exact_rate = double(r.crossings) / secs;
+  state.counters["exact_crossings_per_second"] = exact_rate;
+  state.counters["ratio_exact_over_naive"] = exact_rate / (double(total) / naive_secs);
+}
+
+BENCHMARK(BM_WalkGeodesicL0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WalkFaceModel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WalkFaceModelGravity)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WalkFaceModelSmallMesh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NaiveRk4Baseline)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
