@@ -106,6 +106,12 @@ void BM_PhaseConnectivity(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(gg::HalfedgeMesh::build(s).num_halfedges());
 }
 
+// "gyrogauss_load/stl/real_time" -> "gyrogauss_load/stl".
+std::string base_name(const std::string& name) {
+  const auto cut = name.find("/real_time");
+  return cut == std::string::npos ? name : name.substr(0, cut);
+}
+
 // Collects mean times so that the ratios can be printed after the run.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -113,7 +119,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs)
       if (r.run_type == Run::RT_Iteration && r.iterations > 0)
-        seconds[r.benchmark_name()] = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+        seconds[base_name(r.benchmark_name())] =
+            r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
     ConsoleReporter::ReportRuns(runs);
   }
 };
