@@ -18,6 +18,7 @@
 #include "mesh/halfedge_mesh.h"
 #include "mesh/load.h"
 #include "mesh/mesh_info.h"
+#include "support/defect_soups.h"
 #include "support/test_support.h"
 #include "surfaces/surface.h"
 
@@ -26,13 +27,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-TriangleSoup concat(const TriangleSoup& a, const TriangleSoup& b) {
-  TriangleSoup s = a;
-  const Index off = Index(a.positions.size());
-  s.positions.insert(s.positions.end(), b.positions.begin(), b.positions.end());
-  for (auto t : b.triangles) s.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
-  return s;
-}
+using test::concat;
 
 HalfedgeMesh generated(const std::string& spec, int resolution, bool irregular, unsigned long long seed = 1) {
   auto surface = parse_surface(spec);

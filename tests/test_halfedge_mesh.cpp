@@ -10,6 +10,7 @@
 #include "mesh/halfedge_mesh.h"
 #include "mesh/load.h"
 #include "mesh/mesh_info.h"
+#include "support/defect_soups.h"
 #include "support/test_support.h"
 
 namespace gg {
@@ -38,13 +39,7 @@ TriangleSoup tetrahedron() {
   return s;
 }
 
-TriangleSoup concat(const TriangleSoup& a, const TriangleSoup& b) {
-  TriangleSoup s = a;
-  const Index off = Index(a.positions.size());
-  s.positions.insert(s.positions.end(), b.positions.begin(), b.positions.end());
-  for (auto t : b.triangles) s.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
-  return s;
-}
+using test::concat;
 
 // Shuffle face order and rotate each face's corners: connectivity must not care.
 TriangleSoup shuffled(TriangleSoup s, unsigned seed) {

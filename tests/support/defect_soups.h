@@ -1,7 +1,7 @@
 // Synthetic triangle soups for the validation and repair tests: clean closed meshes
 // (tetrahedron, cube, icosahedron, subdivided sphere), an open grid, and helpers to put
-// disjoint copies side by side. Header-only; used by test_validate.cpp and
-// test_repair.cpp.
+// disjoint copies side by side. Header-only; used by the validation, repair,
+// connectivity and curvature tests.
 #pragma once
 
 #include <algorithm>
@@ -95,6 +95,12 @@ inline void append(TriangleSoup& soup, const TriangleSoup& part, Vec3 offset = {
   const Index base = Index(soup.positions.size());
   for (const Vec3& p : part.positions) soup.positions.push_back(p + offset);
   for (const Triangle& t : part.triangles) soup.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+// `a` and `b` side by side, as one soup (b's indices shifted).
+inline TriangleSoup concat(TriangleSoup a, const TriangleSoup& b) {
+  append(a, b);
+  return a;
 }
 
 inline void flip(Triangle& t) { std::swap(t[1], t[2]); }
