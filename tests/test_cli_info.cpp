@@ -61,6 +61,7 @@ std::vector<BadInput> bad_inputs() {
       {"OBJ negative index out of range", "neg.obj", octahedron_obj("f 1 3 -40"), 1, {"neg.obj", "-40"}},
       {"NaN coordinate", "nan.obj", octahedron_obj("", "v nan 0 0"), 1, {"non-finite"}},
       {"Inf coordinate", "inf.obj", octahedron_obj("", "v 1 inf 0"), 1, {"non-finite"}},
+      {"coordinate beyond 1e150", "huge.obj", octahedron_obj("", "v 1e300 0 0"), 1, {"beyond 1e150"}},
       {"repeated face", "dup.obj", octahedron_obj() + "f 1 3 5\n", 1, {"duplicate face", "--repair"}},
       {"one flipped face", "flip.obj", octahedron_obj("f 1 5 3"), 1, {"orient", "--repair"}},
       {"edge with 3 faces", "fin.obj", octahedron_obj() + "v 0.5 0.5 3\nf 1 3 7\n", 1,

@@ -153,7 +153,7 @@ TEST(Repair, ZeroAreaFacesAreRemovedAndNearlyFlatOnesKept) {
   s.triangles.push_back({a, a + 1, a + 2});
   s.positions.push_back({-1, 0, 20});
   s.positions.push_back({1, 0, 20});
-  s.positions.push_back({0, 1e-300, 20});
+  s.positions.push_back({0, 1e-100, 20});
   s.triangles.push_back({a + 3, a + 4, a + 5});
   const TriangleSoup input = s;
   EXPECT_EQ(repaired(s), (Changes{"removed 1 zero-area face", "removed 3 unreferenced vertices"}));

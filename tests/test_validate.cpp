@@ -125,10 +125,11 @@ TEST(Validate, ZeroAreaFaceWithExactlyCollinearCorners) {
   s.positions.push_back({0.375, 5.25, 1.5});
   s.positions.push_back({0.875, 4.75, 2.5});
   s.triangles.push_back({a, a + 1, a + 2});
-  // Not collinear, though thinner than any tolerance would allow: 1e-300 off the line.
+  // Not collinear, though thinner than any tolerance would allow: 1e-100 off the line
+  // (area 1e-100: its square, which every area computation forms, is still a double).
   s.positions.push_back({-1, 0, 20});
   s.positions.push_back({1, 0, 20});
-  s.positions.push_back({0, 1e-300, 20});
+  s.positions.push_back({0, 1e-100, 20});
   s.triangles.push_back({a + 3, a + 4, a + 5});
   // Coincident corners (distinct indices) also have zero area.
   s.positions.push_back({7, 7, 7});
@@ -189,6 +190,42 @@ TEST(Validate, NonFiniteCoordinatesAreFatalAndNotRepairable) {
   // No repair hint when something is not repairable.
   EXPECT_EQ(r.refusal().find("--repair"), std::string::npos) << r.refusal();
   EXPECT_EQ(r.refusal().rfind("3 vertices with non-finite coordinates (first: vertex 3)", 0), 0u) << r.refusal();
+}
+
+// Coordinates so large that edge products overflow are refused like NaN; scaled
+// meshes just inside the range, and far below 1, stay valid (the geometry is exact
+// under power-of-two scaling as long as nothing overflows or underflows).
+TEST(Validate, CoordinatesBeyondTheDoubleRangeOfGeometryAreFatal) {
+  for (double big : {1e151, -3e200, 1.7e308}) {
+    TriangleSoup s = icosahedron();
+    s.positions[5].y = big;
+    const ValidationReport r = validate(s);
+    // (Geometric findings such as the orientation of the now huge component may come
+    // too; they are beside the point.)
+    const Finding* f = r.find(Defect::CoordinateOutOfRange);
+    ASSERT_NE(f, nullptr) << big;
+    EXPECT_EQ(f->count, 1u);
+    EXPECT_EQ(f->first, "vertex 5");
+    EXPECT_FALSE(r.usable());
+    EXPECT_EQ(r.refusal().find("--repair"), std::string::npos) << r.refusal();
+    EXPECT_NE(r.refusal().find("1e150"), std::string::npos) << r.refusal();
+  }
+  for (double scale : {std::ldexp(1.0, 490), std::ldexp(1.0, -200)}) {
+    TriangleSoup s = icosahedron();
+    for (auto& p : s.positions) p *= scale;
+    EXPECT_TRUE(validate(s).findings.empty()) << scale;
+  }
+}
+
+// A face whose area underflows to exactly zero in double precision is zero-area even
+// if its corners are not exactly collinear: nothing could divide by its area.
+TEST(Validate, AreaUnderflowCountsAsZeroArea) {
+  TriangleSoup s = icosahedron();
+  for (auto& p : s.positions) p *= 1e-90;
+  const ValidationReport r = validate(s);
+  const Finding* f = r.find(Defect::ZeroAreaFace);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->count, s.triangles.size());
 }
 
 TEST(Validate, IndexOutOfRangeIsFatalAndNotRepairable) {

@@ -106,6 +106,9 @@ struct DefectWords {
 DefectWords words(Defect d) {
   switch (d) {
     case Defect::NonFiniteCoordinate: return {"vertex with non-finite coordinates", "vertices with non-finite coordinates"};
+    case Defect::CoordinateOutOfRange:
+      return {"vertex with a coordinate beyond 1e150 (too large for double-precision geometry)",
+              "vertices with a coordinate beyond 1e150 (too large for double-precision geometry)"};
     case Defect::IndexOutOfRange: return {"face with an out-of-range vertex index", "faces with out-of-range vertex indices"};
     case Defect::RepeatedVertex: return {"face with a repeated vertex", "faces with a repeated vertex"};
     case Defect::ZeroAreaFace: return {"zero-area face", "zero-area faces"};
@@ -128,7 +131,8 @@ Finding make_finding(Defect d, std::size_t count, std::string first) {
   // reversing the orientation reverses n and L together and leaves every path as it is
   // (MODEL.md section 1). Both are still listed, and repair() fixes them.
   f.fatal = d != Defect::UnreferencedVertex && d != Defect::InwardOrientation;
-  f.repairable = d != Defect::NonFiniteCoordinate && d != Defect::IndexOutOfRange;
+  f.repairable = d != Defect::NonFiniteCoordinate && d != Defect::CoordinateOutOfRange &&
+                 d != Defect::IndexOutOfRange;
   return f;
 }
 
@@ -178,6 +182,7 @@ std::string ValidationReport::refusal() const {
 const char* defect_key(Defect d) {
   switch (d) {
     case Defect::NonFiniteCoordinate: return "non_finite_coordinate";
+    case Defect::CoordinateOutOfRange: return "coordinate_out_of_range";
     case Defect::IndexOutOfRange: return "index_out_of_range";
     case Defect::RepeatedVertex: return "repeated_vertex";
     case Defect::ZeroAreaFace: return "zero_area_face";
@@ -203,6 +208,17 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
     for (std::size_t v = 0; v < nv; ++v)
       if (!is_finite(soup.positions[v]) && count++ == 0) first = v;
     if (count) out.push_back(make_finding(Defect::NonFiniteCoordinate, count, vertex_name(Index(first))));
+  }
+  {
+    std::size_t count = 0, first = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const Vec3& p = soup.positions[v];
+      if (is_finite(p) && (std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate ||
+                           std::abs(p.z) > kMaxCoordinate) &&
+          count++ == 0)
+        first = v;
+    }
+    if (count) out.push_back(make_finding(Defect::CoordinateOutOfRange, count, vertex_name(Index(first))));
   }
   {
     std::size_t count = 0, first = 0;
@@ -235,7 +251,8 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
       if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
       const Vec3 &a = soup.positions[t[0]], &b = soup.positions[t[1]], &c = soup.positions[t[2]];
       if (!is_finite(a) || !is_finite(b) || !is_finite(c)) continue;
-      if (is_exactly_collinear(a, b, c) && count++ == 0) first = f;
+      const bool underflows = norm2(cross(b - a, c - a)) == 0.0;
+      if ((underflows || is_exactly_collinear(a, b, c)) && count++ == 0) first = f;
     }
     if (count) out.push_back(make_finding(Defect::ZeroAreaFace, count, face_name(Index(first))));
   }

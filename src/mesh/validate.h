@@ -11,6 +11,9 @@
 //
 // Definitions (what each Defect counts):
 //   NonFiniteCoordinate  vertices with a NaN or infinite coordinate.
+//   CoordinateOutOfRange vertices with a finite coordinate of magnitude above
+//                        kMaxCoordinate (1e150): edge products would overflow double
+//                        precision (areas and curvature of inf), so refused like NaN.
 //   IndexOutOfRange      faces with a vertex index >= the number of vertices. When there
 //                        is one, the topological checks below are skipped (they would be
 //                        meaningless) and only the per-vertex/per-face findings are given.
@@ -19,7 +22,10 @@
 //   ZeroAreaFace         faces with three distinct vertices whose positions are exactly
 //                        collinear (coincident positions included), decided by the exact
 //                        predicate CGAL::collinear (Epick: filtered, exact), so no
-//                        tolerance is involved. Faces with a non-finite corner are skipped.
+//                        tolerance is involved; and faces whose squared doubled area
+//                        |(b-a) x (c-a)|^2 underflows to 0 in double precision (area below
+//                        about 1e-154), whose area every computation would find to be 0. Faces with a non-finite corner are
+//                        skipped.
 //   DuplicateFace        faces with the same vertex set as an earlier face (any order or
 //                        orientation); the earliest of each set is not counted.
 //   UnreferencedVertex   vertices used by no face. A warning (fatal = false).
@@ -47,8 +53,13 @@
 
 namespace gg {
 
+// Largest coordinate magnitude the engine accepts: squared lengths and cross products of
+// edges then stay below about 1e301 (see CoordinateOutOfRange).
+inline constexpr double kMaxCoordinate = 1e150;
+
 enum class Defect {
   NonFiniteCoordinate,      // always refused, even with --repair
+  CoordinateOutOfRange,     // |coordinate| > kMaxCoordinate: always refused
   IndexOutOfRange,          // always refused
   RepeatedVertex,           // face (a, a, b)
   ZeroAreaFace,             // collinear corners
