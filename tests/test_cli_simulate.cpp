@@ -102,6 +102,12 @@ TEST(CliSimulate, BadParametersGiveTheirExitCodeAndMessage) {
       {{"--mass", "1", "--time", "1", "--field", "magic"}, 2, "magic"},
       {{"--mass", "1", "--time", "1", "--boundary", "bounce"}, 2, "bounce"},
       {{"--mass", "1", "--crossings", "-4"}, 1, "--crossings"},
+      // Derived scales that overflow, and runs nobody means (they would never end).
+      {{"--mass", "1e-320", "--time", "1"}, 1, "overflow"},  // L/m = 1e320
+      {{"--mass", "1", "--time", "1", "--gravity", "0,0,1e300"}, 1, "overflow"},
+      {{"--mass", "1", "--time", "1", "--sample-dt", "1e-300"}, 1, "samples"},
+      {{"--mass", "1", "--time", "1e300"}, 1, "face crossings"},
+      {{"--mass", "1", "--time", "1", "--gravity", "0,0,1e30"}, 1, "face crossings"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args = base;

@@ -99,6 +99,17 @@ class SimulateSink final : public WalkSampleSink {
   bool shown_ = false;
 };
 
+// A number for a message: 3 significant digits.
+std::string short_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+// Refusal thresholds for runs nobody means (see run_simulate).
+constexpr double kMaxSamples = 1e8;
+constexpr double kMaxExpectedCrossings = 1e11;
+
 int run_simulate(const SimulateArgs& a) {
   // Usage first (exit 2), then impossible values (exit 1), then the mesh.
   if (a.time.has_value() == a.crossings.has_value())
@@ -118,6 +129,16 @@ int run_simulate(const SimulateArgs& a) {
   if (a.sample_dt && !(*a.sample_dt > 0 && std::isfinite(*a.sample_dt)))
     throw InputError("--sample-dt must be positive and finite");
   if (!(norm(velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  // Derived scales must be doubles too: the charge-to-mass ratio L/m sets the cyclotron
+  // frequency, m|v|^2 and m|g| the energy.
+  if (!std::isfinite(a.spin_momentum / a.mass) || !std::isfinite(a.mass * norm2(velocity)) ||
+      !std::isfinite(a.mass * norm(gravity) * 1e3))
+    throw InputError("--mass, --spin-momentum, --velocity and --gravity overflow double precision together "
+                     "(L/m, m|v|^2 or m|g| is not finite)");
+  // Output and run length the user could not have meant: more than kMaxSamples rows.
+  if (a.sample_dt && a.time && *a.time / *a.sample_dt > kMaxSamples)
+    throw InputError("--time / --sample-dt asks for " + short_number(*a.time / *a.sample_dt) +
+                     " samples, more than 1e8; choose a larger --sample-dt");
 
   const LoadedMesh m = load_mesh_args(a.mesh);
   const MeshInfo info = mesh_info(m.mesh);
@@ -132,6 +153,15 @@ int run_simulate(const SimulateArgs& a) {
                      std::to_string(diagonal) + ")");
   const WalkState start = start_state(surface, position, velocity);
 
+  // A run of --time T crosses about T * speed / (mean edge) faces; refuse one that would
+  // take hours at millions of crossings per second (use --crossings to ask for it).
+  {
+    const double vmax_estimate = std::sqrt(norm2(velocity) + 2.0 * norm(gravity) * diagonal);
+    const double expected = a.time ? *a.time * vmax_estimate / std::max(info.mean_edge_length, 1e-300) : 0.0;
+    if (expected > kMaxExpectedCrossings)
+      throw InputError("--time " + short_number(*a.time) + " would take about " + short_number(expected) +
+                       " face crossings (more than 1e11); ask for them with --crossings N if you mean it");
+  }
   WalkLimits limits;
   if (a.time) limits.max_time = *a.time;
   if (a.crossings) limits.max_crossings = std::uint64_t(*a.crossings);
