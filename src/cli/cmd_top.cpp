@@ -1,0 +1,179 @@
+// gyrogauss top --I1 A --I3 B --mass M --length L --gravity G --omega3 W --theta0 T0
+//     [--phidot0 P] [--thetadot0 Q] --time T --resolution N [--field face|linear|vertex|galerkin]
+//     [--samples-per-period S] [-o THETA_PHI.csv] [--plot PLOT.png] [--json]      (CLI.md)
+// Lagrange's top from a mesh (MODEL.md section 1): the disk on an icosphere against the
+// rigid-body integration and the classical quadrature.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "core/error.h"
+#include "studies/top_study.h"
+
+namespace gg::cli {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct TopArgs {
+  double I1 = kNaN, I3 = kNaN, mass = kNaN, length = kNaN, gravity = kNaN, omega3 = kNaN, theta0 = kNaN;
+  double phidot0 = 0.0, thetadot0 = 0.0, time = kNaN, samples_per_period = 400.0;
+  int resolution = 5;
+  std::string field = "face", output, plot;
+  bool json = false;
+};
+
+nlohmann::json summary_json(const TopMotionSummary& s) {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"theta_min", num(s.theta_min)},
+          {"theta_max", num(s.theta_max)},
+          {"nutation_period", num(s.nutation_period)},
+          {"mean_precession_rate", num(s.mean_precession_rate)}};
+}
+
+void write_csv(const std::string& path, const TopStudyResult& r) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw InputError(path + ": cannot open for writing");
+  std::fprintf(f, "source,t,theta,phi\n");
+  auto rows = [&](const char* name, const TopTrack& tr) {
+    for (std::size_t i = 0; i < tr.t.size(); ++i)
+      std::fprintf(f, "%s,%.17g,%.17g,%.17g\n", name, tr.t[i], tr.theta[i], tr.phi[i]);
+  };
+  rows("mesh", r.mesh_track);
+  rows("rigid_body", r.rigid_body_track);
+  rows("quadrature", r.quadrature_track);
+  if (std::fclose(f) != 0) throw InputError(path + ": write error");
+}
+
+// tools/plot_top.py beside the source tree (GG_SOURCE_DIR) or the executable's ../tools.
+std::filesystem::path plot_script() {
+#ifdef GG_SOURCE_DIR
+  const std::filesystem::path p = std::filesystem::path(GG_SOURCE_DIR) / "tools" / "plot_top.py";
+  if (std::filesystem::exists(p)) return p;
+#endif
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  for (auto dir = exe.parent_path(); !ec && !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (std::filesystem::exists(dir / "tools" / "plot_top.py")) return dir / "tools" / "plot_top.py";
+  throw InputError("--plot: cannot find tools/plot_top.py next to the program's source tree");
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void make_plot(const std::string& png, const TopStudyResult& r, const std::string& csv_given) {
+  if (!std::filesystem::exists("/usr/bin/python3"))
+    throw InputError("--plot needs /usr/bin/python3 with matplotlib (Debian: apt install python3-matplotlib)");
+  std::string csv = csv_given;
+  std::filesystem::path tmp;
+  if (csv.empty()) {
+    tmp = std::filesystem::temp_directory_path() / ("gyrogauss-top-" + std::to_string(::getpid()) + ".csv");
+    csv = tmp.string();
+    write_csv(csv, r);
+  }
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script().string()) + " " + shell_quote(csv) + " " +
+                          shell_quote(png) + " 1>&2";
+  const int status = std::system(cmd.c_str());
+  if (!tmp.empty()) std::filesystem::remove(tmp);
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError("--plot: tools/plot_top.py failed (is python3-matplotlib installed?)");
+}
+
+int run_top(const TopArgs& a) {
+  TopStudyOptions o;
+  o.top = {a.I1, a.I3, a.mass, a.length, a.gravity, a.omega3, a.theta0, 0.0, a.phidot0, a.thetadot0};
+  o.time = a.time;
+  o.resolution = a.resolution;
+  o.field = parse_field_model_kind(a.field);
+  o.samples_per_period = a.samples_per_period;
+  const TopStudyResult r = run_top_study(o);
+  if (!a.output.empty()) write_csv(a.output, r);
+  if (!a.plot.empty()) make_plot(a.plot, r, a.output);
+
+  if (a.json) {
+    nlohmann::json mesh = summary_json(r.mesh);
+    mesh["final_position"] = to_json(r.mesh_final_position);
+    mesh["faces"] = r.faces;
+    mesh["crossings"] = r.crossings;
+    mesh["vertex_events"] = r.vertex_events;
+    mesh["max_relative_energy_error"] = r.max_relative_energy_error;
+    mesh["field"] = a.field;
+    mesh["resolution"] = a.resolution;
+    nlohmann::json j = {
+        {"mesh", mesh},
+        {"rigid_body", summary_json(r.rigid_body)},
+        {"quadrature", summary_json(r.quadrature.summary)},
+        {"disk",
+         {{"radius", r.disk.radius},
+          {"mass", r.disk.mass},
+          {"spin_momentum", r.disk.spin_momentum},
+          {"start_speed_offset", r.start_speed_offset}}},
+        {"sample_dt", r.sample_dt},
+        {"time", a.time},
+    };
+    print_json(j);
+    return 0;
+  }
+  std::printf("Lagrange top as a disk on a sphere: R = %.10g, m = %.10g, L = %.10g (icosphere level %d, %llu faces, "
+              "field %s)\n",
+              r.disk.radius, r.disk.mass, r.disk.spin_momentum, a.resolution,
+              static_cast<unsigned long long>(r.faces), a.field.c_str());
+  std::printf("%-22s %18s %18s %18s %12s\n", "", "mesh walk", "rigid body", "quadrature", "mesh error");
+  auto row = [&](const char* name, double m, double rb, double q, bool relative) {
+    const double err = relative ? std::abs(m - q) / std::abs(q) : std::abs(m - q);
+    std::printf("%-22s %18.10g %18.10g %18.10g %11.3g%s\n", name, m, rb, q, err, relative ? "r" : " ");
+  };
+  row("theta_min [rad]", r.mesh.theta_min, r.rigid_body.theta_min, r.quadrature.summary.theta_min, false);
+  row("theta_max [rad]", r.mesh.theta_max, r.rigid_body.theta_max, r.quadrature.summary.theta_max, false);
+  row("nutation_period", r.mesh.nutation_period, r.rigid_body.nutation_period, r.quadrature.summary.nutation_period,
+      true);
+  row("mean_precession_rate", r.mesh.mean_precession_rate, r.rigid_body.mean_precession_rate,
+      r.quadrature.summary.mean_precession_rate, true);
+  std::printf("(mesh error: absolute for angles, relative (r) for period and rate; %llu crossings, energy error "
+              "%.3g)\n",
+              static_cast<unsigned long long>(r.crossings), r.max_relative_energy_error);
+  return 0;
+}
+
+void add_top(CLI::App& app, Runner& run) {
+  auto a = std::make_shared<TopArgs>();
+  auto* sub = app.add_subcommand(
+      "top",
+      "Lagrange's heavy symmetric top as the spinning disk on an icosphere (MODEL.md section 1): nutation and "
+      "precession from the mesh walk beside the rigid-body integration and the classical quadrature");
+  sub->add_option("--I1", a->I1, "Transverse moment of inertia about the pivot (> 0)")->required();
+  sub->add_option("--I3", a->I3, "Axial moment of inertia (> 0)")->required();
+  sub->add_option("--mass", a->mass, "Mass M (> 0)")->required();
+  sub->add_option("--length", a->length, "Pivot-to-centre-of-mass distance l (> 0)")->required();
+  sub->add_option("--gravity", a->gravity, "Gravity magnitude G >= 0 (pointing down the z-axis)")->required();
+  sub->add_option("--omega3", a->omega3, "Spin about the symmetry axis (conserved)")->required();
+  sub->add_option("--theta0", a->theta0, "Initial angle of the axis from +z, in (0, pi)")->required();
+  sub->add_option("--phidot0", a->phidot0, "Initial precession rate (default 0)");
+  sub->add_option("--thetadot0", a->thetadot0, "Initial nutation rate (default 0)");
+  sub->add_option("--time", a->time, "Simulated time T > 0 (at least two nutation periods)")->required();
+  sub->add_option("--resolution", a->resolution, "Icosphere subdivision level")->required();
+  sub->add_option("--field", a->field, "Field model: face (default), linear, vertex, galerkin");
+  sub->add_option("--samples-per-period", a->samples_per_period,
+                  "Samples of the paths per nutation period (default 400, >= 8)");
+  sub->add_option("-o,--output", a->output, "CSV source,t,theta,phi for mesh, rigid_body and quadrature");
+  sub->add_option("--plot", a->plot, "PNG plot of theta(t), phi(t) of the three (needs python3-matplotlib)");
+  sub->add_flag("--json", a->json, "One JSON object on stdout");
+  sub->callback([a, &run] {
+    run = [a] { return run_top(*a); };
+  });
+}
+
+}  // namespace
+GG_REGISTER_COMMAND(80, add_top);
+}  // namespace gg::cli

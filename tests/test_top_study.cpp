@@ -1,0 +1,83 @@
+// Lagrange's top from a mesh (MODEL.md section 1; issue 7): the disk walked on icospheres
+// of levels 3..6 against the quadrature, for a fast, a looping and a cusped top.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "studies/top_study.h"
+
+namespace {
+
+struct Case {
+  const char* kind;
+  gg::LagrangeTop top;
+  double time;  // ~6 nutation periods
+};
+const std::vector<Case>& cases() {
+  static const std::vector<Case> c = {
+      {"fast", {1.0, 0.5, 1.0, 1.0, 9.81, 60.0, 0.8, 0.0, 0.2, 0.5}, 1.5},
+      {"looping", {1.0, 0.8, 1.0, 0.5, 9.81, 12.0, 0.9, 0.0, -1.5, 0.0}, 4.0},
+      {"cusp", {1.0, 0.6, 1.0, 1.0, 9.81, 15.0, 0.7, 0.0, 0.0, 0.0}, 5.0},
+  };
+  return c;
+}
+
+TEST(TopStudy, MeshApproachesQuadratureUnderRefinement) {
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.kind);
+    double error_level3 = 0.0;
+    for (int level = 3; level <= 6; ++level) {
+      gg::TopStudyOptions o;
+      o.top = c.top;
+      o.time = c.time;
+      o.resolution = level;
+      const auto r = gg::run_top_study(o);
+      const auto& q = r.quadrature.summary;
+      // rigid body against quadrature: both exact to ~1e-12 (tests/test_top.cpp)
+      EXPECT_NEAR(r.rigid_body.theta_max, q.theta_max, 1e-8);
+      EXPECT_NEAR(r.rigid_body.mean_precession_rate, q.mean_precession_rate, 1e-8 * std::abs(q.mean_precession_rate));
+      const double d_min = std::abs(r.mesh.theta_min - q.theta_min);
+      const double d_max = std::abs(r.mesh.theta_max - q.theta_max);
+      const double d_T = std::abs(r.mesh.nutation_period / q.nutation_period - 1.0);
+      const double d_rate = std::abs(r.mesh.mean_precession_rate / q.mean_precession_rate - 1.0);
+      std::printf("[ top %-7s level %d faces %7llu ] |dtheta_min| %.2e |dtheta_max| %.2e dT/T %.2e drate/rate %.2e\n",
+                  c.kind, level, static_cast<unsigned long long>(r.faces), d_min, d_max, d_T, d_rate);
+      const double worst = std::max({d_min, d_max, d_T, d_rate});
+      if (level == 3) error_level3 = worst;
+      if (level == 6) {
+        // Issue 7 acceptance: within 1e-3 rad and 1 % at level 6 (observed <= 7.3e-4 rad,
+        // <= 2.7e-4 relative); and clearly better than level 3 (observed 13x..150x).
+        EXPECT_LT(d_min, 1e-3);
+        EXPECT_LT(d_max, 1e-3);
+        EXPECT_LT(d_T, 1e-2);
+        EXPECT_LT(d_rate, 1e-2);
+        EXPECT_LT(worst, error_level3 / 5.0);
+      }
+      // the walk conserves the energy of the disk on the mesh (MODEL.md section 6)
+      EXPECT_LT(r.max_relative_energy_error, 1e-9);
+      EXPECT_NEAR(gg::norm(r.mesh_final_position), r.disk.radius, 1e-2 * r.disk.radius);
+    }
+  }
+}
+
+TEST(TopStudy, BadInputs) {
+  gg::TopStudyOptions o;
+  o.top = cases()[2].top;
+  o.time = 0.0;
+  EXPECT_THROW(gg::run_top_study(o), gg::InputError);  // no time
+  o.time = 0.5;  // less than one nutation period: not two maxima
+  EXPECT_THROW(gg::run_top_study(o), gg::InputError);
+  o.time = 5.0;
+  o.resolution = 99;
+  EXPECT_THROW(gg::run_top_study(o), gg::UsageError);
+  o.resolution = 3;
+  o.top.I3 = 0.0;
+  EXPECT_THROW(gg::run_top_study(o), gg::InputError);
+}
+
+}  // namespace
