@@ -366,7 +366,8 @@ TEST(Walk, NegatingLMirrorsAndFlippingOrientationWithNegatedLKeepsThePath) {
 }
 
 // ---------------------------------------------------------------------------------
-// Invariants over 1e6 crossings on an 81920-face icosphere (level 6).
+// Invariants over 1e6 crossings on a 327,680-face icosphere (level 7; the issue asks for
+// at least 100k faces, and level 6 has 81,920).
 
 struct InvariantChecker final : WalkSampleSink {
   const HalfedgeMesh* mesh;
@@ -387,7 +388,7 @@ struct InvariantChecker final : WalkSampleSink {
 
 TEST(Walk, InvariantsHoldOverAMillionCrossings) {
   auto sphere = parse_surface("sphere:R=1");
-  const HalfedgeMesh mesh = HalfedgeMesh::build(generate_mesh(*sphere, {6, false, 1}));
+  const HalfedgeMesh mesh = HalfedgeMesh::build(generate_mesh(*sphere, {7, false, 1}));
   for (bool gravity : {false, true}) {
     const DiskParameters disk{1.0, 0.7, 1.0};
     const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
