@@ -734,6 +734,54 @@ TEST(Locate, ClosestPointIsOnTheMeshAndNoFartherThanAnyVertexOrSample) {
   }
 }
 
+// A start exactly on an interior vertex goes where the user points, in the face whose
+// corner contains that direction; it used to begin with a vertex pass from an arbitrary
+// face and, at the saddle's origin with L != 0, cycle through the vertex until the
+// crossing cap. Checked on the saddle (total angle > 2 pi) and the sphere's vertices, for
+// both signs of L: no vertex event at the start, the first motion along the given
+// direction, and the end point the same on refined meshes (the path converges).
+TEST(Walk, StartOnAVertexLeavesInTheGivenDirection) {
+  auto saddle = parse_surface("saddle:c=1,size=1");
+  for (double L : {1.0, -1.0, 0.0}) {
+    std::vector<Vec3> ends;
+    for (int res : {32, 64, 128}) {
+      const HalfedgeMesh mesh = HalfedgeMesh::build(generate_mesh(*saddle, {res, false, 1}));
+      const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+      const WalkSurface S = WalkSurface::build(mesh, field, DiskParameters{1.0, L, 1.0}, Vec3{});
+      const Vec3 dir = normalized(Vec3{1.0, 0.3, 0.0});
+      const WalkState start = start_state(S, Vec3{0, 0, 0}, dir);
+      // The start velocity is the given direction, in the plane of the start face.
+      EXPECT_GT(dot(normalized(S.frames().vector_to_3d(start.face, start.velocity)), dir), 0.999);
+      WalkLimits lim;
+      lim.max_time = 0.5;
+      const WalkResult r = walk(S, start, lim, WalkOptions{}, nullptr);
+      EXPECT_EQ(r.stop_reason, StopReason::time_limit) << "L " << L << " resolution " << res;
+      EXPECT_EQ(r.vertex_events, 0u);
+      ends.push_back(S.frames().to_3d(r.final.face, r.final.position));
+    }
+    // Converging: successive end points closer than the coarse mesh's edge (1/32 * 2).
+    EXPECT_LT(norm(ends[1] - ends[2]), 0.02) << "L " << L;
+    EXPECT_LT(norm(ends[1] - ends[2]), norm(ends[0] - ends[1]) + 1e-3) << "L " << L;
+  }
+  auto sphere = parse_surface("sphere:R=1");
+  const HalfedgeMesh mesh = HalfedgeMesh::build(generate_mesh(*sphere, {3, false, 1}));
+  const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+  for (double L : {2.0, -2.0}) {
+    const WalkSurface S = WalkSurface::build(mesh, field, DiskParameters{1.0, L, 1.0}, Vec3{});
+    for (Index v = 0; v < mesh.num_vertices(); v += 37) {
+      const Vec3 p = mesh.position(v);
+      const Vec3 dir = normalized(cross(p, Vec3{0.3, 0.5, 0.8}));
+      const WalkState start = start_state(S, p, dir);
+      EXPECT_GT(dot(normalized(S.frames().vector_to_3d(start.face, start.velocity)), dir), 0.99);
+      WalkLimits lim;
+      lim.max_time = 2.0;
+      const WalkResult r = walk(S, start, lim, WalkOptions{}, nullptr);
+      EXPECT_EQ(r.stop_reason, StopReason::time_limit) << "vertex " << v;
+      EXPECT_LT(r.vertex_events, 3u) << "vertex " << v;
+    }
+  }
+}
+
 TEST(Walk, BadStartsAreInputErrors) {
   Scene sc(generated("plane:size=1", 4), FieldModelKind::face, {1, 1, 1});
   EXPECT_THROW(start_state(sc.surface, {0, 0, 0}, {0, 0, 0}), InputError);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -57,6 +58,51 @@ MeshPoint closest_point_on_mesh(const FaceFrames& frames, const Vec3& p) {
   return best;
 }
 
+namespace {
+
+// A start on (within 1e-10 edge lengths of) an interior vertex: the user's direction is
+// where the disk goes, not a straightest continuation of it. Start in the face of the
+// vertex's fan whose corner contains that direction (the velocity projected onto each
+// face's plane), a hair (1e-9 of the shorter corner edge) inside along it, so that the
+// walk does not begin with a vertex pass whose incoming direction is arbitrary.
+void start_off_vertex(const WalkSurface& surface, WalkState& s, const Vec3& velocity, double speed) {
+  const HalfedgeMesh& mesh = surface.mesh();
+  const WalkFace& F = surface.face(s.face);
+  int corner = -1;
+  for (int k = 0; k < 3; ++k) {
+    const double shorter = std::min(F.edge_len[k], F.edge_len[(k + 2) % 3]);
+    if (std::abs(s.position - F.corner[k]) <= 1e-10 * shorter) corner = k;
+  }
+  if (corner < 0) return;
+  const Index v = mesh.triangle(s.face)[corner];
+  if (mesh.is_boundary_vertex(v)) return;
+  double best_margin = -std::numeric_limits<double>::infinity();
+  WalkState chosen = s;
+  mesh.for_each_outgoing(v, [&](Index h) {
+    const Index g = h / 3;
+    const int k = int(h % 3);
+    const WalkFace& G = surface.face(g);
+    Complex w = surface.frames().vector_to_2d(g, velocity);
+    if (!(std::abs(w) > 0)) return;
+    w *= speed / std::abs(w);
+    // Angle of w from the corner's first edge (k -> k+1), counter-clockwise, against the
+    // corner angle: inside the corner when 0 <= a <= angle; the margin picks the face
+    // that contains it most clearly.
+    const double a = std::arg(w * std::conj(G.edge_dir[k]));
+    const double margin = std::min(a, surface.corner_angle(h) - a);
+    if (margin > best_margin) {
+      best_margin = margin;
+      const double shorter = std::min(G.edge_len[k], G.edge_len[(k + 2) % 3]);
+      chosen.face = g;
+      chosen.velocity = w;
+      chosen.position = G.corner[k] + (1e-9 * shorter / speed) * w;
+    }
+  });
+  if (best_margin > -std::numeric_limits<double>::infinity()) s = chosen;
+}
+
+}  // namespace
+
 WalkState start_state(const WalkSurface& surface, const Vec3& position, const Vec3& velocity, double psi0) {
   if (!is_finite(velocity)) throw InputError("the start velocity must be finite");
   const double speed = norm(velocity);
@@ -72,6 +118,7 @@ WalkState start_state(const WalkSurface& surface, const Vec3& position, const Ve
   s.position = m.position;
   s.velocity = w * (speed / std::abs(w));
   s.psi = psi0;
+  start_off_vertex(surface, s, velocity, speed);
   return s;
 }
 

@@ -440,6 +440,25 @@ unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
     rot *= c.rotation;
     h = c.twin;
   }
+  // A straightest direction along one of the corner's edges (r at 0 or at the corner
+  // angle, e.g. when beta was clamped): take the face the arc curves into (omega > 0
+  // turns left, MODEL.md section 4), not the one it would leave at once through that
+  // edge, which would send it straight back into this vertex.
+  constexpr double kAlongEdge = 1e-12;  // rad
+  const double omega = S.face(h / 3).cyclotron_frequency;
+  if (r <= kAlongEdge && omega < 0) {  // along the corner's first edge, turning right
+    const WalkCrossing& c = S.crossing(h);  // into the face clockwise before
+    turned += c.angle;
+    rot *= c.rotation;
+    h = mesh.next(c.twin);
+    r = S.corner_angle(h);
+  } else if (r >= S.corner_angle(h) - kAlongEdge && omega > 0) {  // along the second, turning left
+    const WalkCrossing& c = S.crossing(mesh.prev(h));  // into the face counter-clockwise after
+    turned += c.angle;
+    rot *= c.rotation;
+    h = c.twin;
+    r = 0;
+  }
   const Index g = h / 3;
   const int j = int(h % 3);
   const Complex v_in_g = rot * st.velocity;  // the incoming velocity transported ccw
