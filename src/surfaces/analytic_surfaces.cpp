@@ -13,6 +13,7 @@ namespace gg {
 
 using detail::format_number;
 using detail::require_positive;
+using detail::tangent_part;
 using std::numbers::pi;
 
 Vec3 Surface::parametric_normal(double u, double v) const {
@@ -26,6 +27,7 @@ std::string Plane::spec() const { return "plane:size=" + format_number(size_); }
 Vec3 Plane::closest_point(const Vec3& p) const { return {p.x, p.y, 0}; }
 Vec3 Plane::normal(const Vec3&) const { return {0, 0, 1}; }
 double Plane::gaussian_curvature(const Vec3&) const { return 0; }
+Vec3 Plane::shape_operator(const Vec3&, const Vec3&) const { return {}; }
 double Plane::distance(const Vec3& p) const { return p.z; }
 ParameterDomain Plane::domain() const { return {-size_, size_, -size_, size_, false, false}; }
 Vec3 Plane::point(double u, double v) const { return {u, v, 0}; }
@@ -46,6 +48,10 @@ Vec3 Sphere::normal(const Vec3& on_surface) const {
   return norm2(n) > 0 ? n : Vec3{0, 0, 1};
 }
 double Sphere::gaussian_curvature(const Vec3&) const { return 1 / (radius_ * radius_); }
+// n = p / R: D_w n = P w / R.
+Vec3 Sphere::shape_operator(const Vec3& q, const Vec3& w) const {
+  return tangent_part(normal(q), w) / radius_;
+}
 double Sphere::distance(const Vec3& p) const { return norm(p) - radius_; }
 ParameterDomain Sphere::domain() const { return {0, 2 * pi, -pi / 2, pi / 2, true, false}; }
 Vec3 Sphere::point(double u, double v) const {
@@ -94,6 +100,18 @@ double Torus::gaussian_curvature(const Vec3& on_surface) const {
   const double rho = std::hypot(on_surface.x, on_surface.y);
   return (rho - a_) / (b_ * b_ * rho);
 }
+// n = (cos v cos u, cos v sin u, sin v): dn/du = (cos v / rho) point_du,
+// dn/dv = point_dv / b, so S = (cos v / rho) e_u e_u^T + (1 / b) e_v e_v^T with
+// cos v / rho = (rho - a) / (b rho).
+Vec3 Torus::shape_operator(const Vec3& q, const Vec3& w) const {
+  const double rho = std::hypot(q.x, q.y);
+  const Vec3 r = radial_direction(q);
+  const Vec3 e_u{-r.y, r.x, 0};
+  const Vec3 n = normal(q);
+  const Vec3 e_v = cross(n, e_u);
+  const double k_u = rho > 0 ? (rho - a_) / (b_ * rho) : 0;
+  return (k_u * dot(w, e_u)) * e_u + (dot(w, e_v) / b_) * e_v;
+}
 double Torus::distance(const Vec3& p) const {
   return norm(p - a_ * radial_direction(p)) - b_;
 }
@@ -125,6 +143,12 @@ Vec3 Cylinder::closest_point(const Vec3& p) const {
 }
 Vec3 Cylinder::normal(const Vec3& on_surface) const { return radial_direction(on_surface); }
 double Cylinder::gaussian_curvature(const Vec3&) const { return 0; }
+// n = (cos u, sin u, 0): dn/du = point_du / r, dn/dz = 0.
+Vec3 Cylinder::shape_operator(const Vec3& q, const Vec3& w) const {
+  const Vec3 r = radial_direction(q);
+  const Vec3 e_u{-r.y, r.x, 0};
+  return (dot(w, e_u) / r_) * e_u;
+}
 double Cylinder::distance(const Vec3& p) const { return std::hypot(p.x, p.y) - r_; }
 double Cylinder::scale() const { return std::max(r_, h_); }
 ParameterDomain Cylinder::domain() const { return {0, 2 * pi, -h_ / 2, h_ / 2, true, false}; }
@@ -162,6 +186,14 @@ Vec3 Cone::normal(const Vec3& on_surface) const {
   return {h_ * on_surface.x / (rho * L), h_ * on_surface.y / (rho * L), r_ / L};
 }
 double Cone::gaussian_curvature(const Vec3&) const { return 0; }
+// n = (h cos u, h sin u, r) / L: dn/du = (h / (L rho)) point_du, constant along a
+// generator. Zero at the apex (no tangent plane).
+Vec3 Cone::shape_operator(const Vec3& q, const Vec3& w) const {
+  const double rho = std::hypot(q.x, q.y);
+  if (rho == 0) return {};
+  const Vec3 e_u{-q.y / rho, q.x / rho, 0};
+  return (h_ / (slant_length() * rho) * dot(w, e_u)) * e_u;
+}
 double Cone::distance(const Vec3& p) const {
   const double L = slant_length();
   const double rho = std::hypot(p.x, p.y);

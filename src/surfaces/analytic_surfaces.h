@@ -19,6 +19,14 @@
 //   catenoid:c,h        x^2 + y^2 = c^2 cosh^2(z / c), patch z in [-h/2, h/2]; v = z;
 //                       normal away from the axis; K = -1 / (c^2 cosh^4(z / c)).
 //
+// Shape operators S w = D_w n (tangent w), derived per surface (exact):
+//   plane 0; sphere w / R; ellipsoid P diag(1/a^2, 1/b^2, 1/c^2) P w / |p / e^2|;
+//   torus (cos v / rho) e_u e_u^T + (1 / b) e_v e_v^T (rho = a + b cos v, e_u, e_v the
+//   unit parameter directions); cylinder (1 / r) e_u e_u^T; cone (h / (L rho)) e_u e_u^T
+//   (L the slant length, zero along the generators); saddle P H P / |grad F| with
+//   F = z - c x y, H = -c (e_x e_y^T + e_y e_x^T); catenoid P H P / cosh(z / c) with
+//   F = rho - c cosh(z / c), H = (I_xy - rhat rhat^T) / rho - (cosh(z / c) / c) e_z e_z^T.
+//
 // closest_point and distance of a patch refer to the whole surface it is cut from (the
 // infinite plane, cylinder, graph and catenoid; the infinite one-sheeted cone below its
 // apex): the patch bounds only the parametrisation domain and the generated mesh.
@@ -42,6 +50,7 @@ class Plane final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return false; }
   double scale() const override { return size_; }
@@ -63,6 +72,7 @@ class Sphere final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return true; }
   double scale() const override { return radius_; }
@@ -86,6 +96,7 @@ class Ellipsoid final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return true; }
   double scale() const override;
@@ -108,6 +119,7 @@ class Torus final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return true; }
   double scale() const override { return a_ + b_; }
@@ -130,6 +142,7 @@ class Cylinder final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return false; }
   double scale() const override;
@@ -157,6 +170,7 @@ class Cone final : public Surface {
   // At the apex itself (no tangent plane) returns +z.
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;  // 0
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return false; }
   double scale() const override;
@@ -179,6 +193,7 @@ class Saddle final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return false; }
   double scale() const override;
@@ -201,6 +216,7 @@ class Catenoid final : public Surface {
   Vec3 closest_point(const Vec3& p) const override;
   Vec3 normal(const Vec3& on_surface) const override;
   double gaussian_curvature(const Vec3& on_surface) const override;
+  Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const override;
   double distance(const Vec3& p) const override;
   bool closed() const override { return false; }
   double scale() const override;

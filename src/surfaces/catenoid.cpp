@@ -13,6 +13,7 @@ namespace gg {
 
 using detail::format_number;
 using detail::require_positive;
+using detail::tangent_part;
 using std::numbers::pi;
 
 Catenoid::Catenoid(double c, double h) : c_(c), h_(h) {
@@ -100,6 +101,18 @@ Vec3 Catenoid::normal(const Vec3& q) const {
 double Catenoid::gaussian_curvature(const Vec3& q) const {
   const double ch = std::cosh(q.z / c_);
   return -1 / (c_ * c_ * ch * ch * ch * ch);
+}
+// F = rho - c cosh(z / c): Hess F = (I_xy - rhat rhat^T) / rho - (cosh(z/c) / c) e_z e_z^T,
+// |grad F| = cosh(z / c).
+Vec3 Catenoid::shape_operator(const Vec3& q, const Vec3& w) const {
+  const Vec3 n = normal(q);
+  const Vec3 t = tangent_part(n, w);
+  const double rho = std::hypot(q.x, q.y);
+  const double ux = rho > 0 ? q.x / rho : 1, uy = rho > 0 ? q.y / rho : 0;
+  const double ch = std::cosh(q.z / c_);
+  const double along = t.x * ux + t.y * uy;
+  const Vec3 h{(t.x - along * ux) / rho, (t.y - along * uy) / rho, -ch / c_ * t.z};
+  return tangent_part(n, h) / ch;
 }
 // F = rho - c cosh(z / c), |grad F| = cosh(z / c).
 double Catenoid::distance(const Vec3& p) const {

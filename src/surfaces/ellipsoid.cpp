@@ -13,6 +13,7 @@ namespace gg {
 
 using detail::format_number;
 using detail::require_positive;
+using detail::tangent_part;
 using std::numbers::pi;
 
 Ellipsoid::Ellipsoid(double a, double b, double c) : a_(a), b_(b), c_(c) {
@@ -95,6 +96,14 @@ double Ellipsoid::gaussian_curvature(const Vec3& q) const {
                    q.z * q.z / (c_ * c_ * c_ * c_);
   const double abc = a_ * b_ * c_;
   return 1 / (abc * abc * s * s);
+}
+// F = (x^2/a^2 + y^2/b^2 + z^2/c^2) / 2: grad F = p / e^2, Hess F = diag(1 / e^2).
+Vec3 Ellipsoid::shape_operator(const Vec3& q, const Vec3& w) const {
+  const Vec3 g{q.x / (a_ * a_), q.y / (b_ * b_), q.z / (c_ * c_)};
+  const double ng = norm(g);
+  const Vec3 n = g / ng;
+  const Vec3 t = tangent_part(n, w);
+  return tangent_part(n, Vec3{t.x / (a_ * a_), t.y / (b_ * b_), t.z / (c_ * c_)}) / ng;
 }
 // F(p) = |p / e| - 1 (the implicit equation scaled so F is dimensionless with gradient
 // (p / e^2) / |p / e|): F / |grad F| is the distance to first order.

@@ -10,6 +10,7 @@ namespace gg {
 
 using detail::format_number;
 using detail::require_positive;
+using detail::tangent_part;
 
 Saddle::Saddle(double c, double size) : c_(c), size_(size) {
   require_positive("saddle", "c", c);
@@ -87,6 +88,14 @@ Vec3 Saddle::normal(const Vec3& q) const { return normalized(Vec3{-c_ * q.y, -c_
 double Saddle::gaussian_curvature(const Vec3& q) const {
   const double w2 = 1 + c_ * c_ * (q.x * q.x + q.y * q.y);
   return -c_ * c_ / (w2 * w2);
+}
+// F = z - c x y: Hess F w = -c (w_y, w_x, 0).
+Vec3 Saddle::shape_operator(const Vec3& q, const Vec3& w) const {
+  const Vec3 g{-c_ * q.y, -c_ * q.x, 1};
+  const double ng = norm(g);
+  const Vec3 n = g / ng;
+  const Vec3 t = tangent_part(n, w);
+  return tangent_part(n, Vec3{-c_ * t.y, -c_ * t.x, 0}) / ng;
 }
 // F = z - c x y, |grad F| = sqrt(1 + c^2 (x^2 + y^2)).
 double Saddle::distance(const Vec3& p) const {

@@ -51,6 +51,21 @@ class Surface {
   // A characteristic length (radius, size of the patch): the scale for tolerances.
   virtual double scale() const = 0;
 
+  // --- second fundamental form (MODEL.md sections 1, 7) --------------------------------
+  // Shape operator S at a point on the surface applied to a vector: S w = D_w n, the
+  // derivative of the unit normal field normal() along the tangent part of w (w is
+  // first projected onto the tangent plane; the result is tangent). S is the symmetric
+  // tangent map P (Hess F) P / |grad F| of any implicit equation F = 0 with
+  // n = grad F / |grad F|. Sign: for normal() outward on a sphere of radius R, S = P / R.
+  // det S on the tangent plane is gaussian_curvature(). Where the normal is undefined
+  // (the cone's apex) returns zero.
+  virtual Vec3 shape_operator(const Vec3& on_surface, const Vec3& w) const = 0;
+  // II(v, v) = v . S v. A curve on the surface with velocity v has normal acceleration
+  // a . n = -II(v, v) (differentiate n . x' = 0 along the curve).
+  double second_fundamental_form(const Vec3& on_surface, const Vec3& v) const {
+    return dot(v, shape_operator(on_surface, v));
+  }
+
   // --- parametrisation ---------------------------------------------------------------
   virtual ParameterDomain domain() const = 0;
   virtual Vec3 point(double u, double v) const = 0;

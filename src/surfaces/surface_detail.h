@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/vec.h"
 
 namespace gg::detail {
 
@@ -22,5 +23,8 @@ inline void require_positive(const char* surface, const char* key, double value)
     throw UsageError(std::string(surface) + ": " + key + "=" + format_number(value) +
                      " must be a positive finite number");
 }
+
+// Tangent part of w at a point with unit normal n: P w = w - (w . n) n.
+inline Vec3 tangent_part(const Vec3& n, const Vec3& w) { return w - dot(w, n) * n; }
 
 }  // namespace gg::detail

@@ -1,0 +1,264 @@
+// gyrogauss compare SURFACE --resolution N [--irregular] [--seed S]
+//     [--field face|linear|vertex|galerkin|all] [--mass M] [--spin-momentum L]
+//     [--axial-inertia IA] [--speed V | --position X,Y,Z --velocity X,Y,Z] [--time T]
+//     [--samples centroids|random] [--flux-levels K] [-o TABLE.csv] [--plot PLOT.png] [--json]
+// The mesh of an analytic surface against the surface itself (MODEL.md section 8):
+// force field, flux per face, and the walk against the smooth integrator.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "core/error.h"
+#include "mesh/load.h"
+#include "studies/compare.h"
+#include "surfaces/surface.h"
+
+namespace gg::cli {
+namespace {
+
+constexpr const char* kPython = "/usr/bin/python3";
+
+struct CompareArgs {
+  std::string surface, field = "face", samples = "centroids", position, velocity, output, plot;
+  int resolution = 0;
+  bool irregular = false, json = false;
+  unsigned long long seed = 1;
+  double mass = 1, spin_momentum = 1, axial_inertia = 1, speed = 1, time = 5;
+  int flux_levels = 2;
+  bool speed_given = false;
+};
+
+std::vector<FieldModelKind> parse_fields(const std::string& name) {
+  if (name == "all")
+    return {FieldModelKind::face, FieldModelKind::linear, FieldModelKind::vertex, FieldModelKind::galerkin};
+  return {parse_field_model_kind(name)};
+}
+
+// tools/plot_compare.py: $GG_TOOLS_DIR, else the first tools/ found walking up from the
+// executable's directory (build trees live inside the source tree).
+std::filesystem::path find_plot_script() {
+  if (const char* dir = std::getenv("GG_TOOLS_DIR")) {
+    const std::filesystem::path p = std::filesystem::path(dir) / "plot_compare.py";
+    if (std::filesystem::exists(p)) return p;
+  }
+  std::error_code ec;
+  std::filesystem::path d = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int i = 0; !ec && i < 8 && !d.empty(); ++i, d = d.parent_path()) {
+    const std::filesystem::path p = d / "tools" / "plot_compare.py";
+    if (std::filesystem::exists(p)) return p;
+    if (d == d.parent_path()) break;
+  }
+  return {};
+}
+
+int run_python(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::cout.flush();
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    // The script's chatter goes to stderr: stdout may be one JSON object.
+    dup2(STDERR_FILENO, STDOUT_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Fails early (before the computation) if the plot cannot be made.
+std::filesystem::path require_plot_tools() {
+  if (access(kPython, X_OK) != 0)
+    throw InputError(std::string("--plot needs ") + kPython + " (Debian package python3), which is missing");
+  if (run_python({kPython, "-c", "import matplotlib"}) != 0)
+    throw InputError(std::string("--plot needs matplotlib for ") + kPython +
+                     " (Debian package python3-matplotlib), which is missing");
+  const std::filesystem::path script = find_plot_script();
+  if (script.empty())
+    throw InputError("--plot: tools/plot_compare.py not found (set GG_TOOLS_DIR to the tools directory)");
+  return script;
+}
+
+void write_plot(const CompareArgs& a, const std::filesystem::path& script, const Surface& surface,
+                const HalfedgeMesh& mesh, const CompareResult& r) {
+  const std::string traj = a.plot + ".trajectories.csv", surf = a.plot + ".mesh.csv";
+  {
+    std::ofstream out(traj);
+    if (!out) throw InputError("cannot write " + traj);
+    out.precision(17);
+    out << "field,side,t,x,y,z\n";
+    for (const FieldComparison& c : r.fields) {
+      for (const PathPoint& p : c.mesh_path)
+        out << to_string(c.kind) << ",mesh," << p.t << "," << p.position.x << "," << p.position.y << ","
+            << p.position.z << "\n";
+      for (const PathPoint& p : c.smooth_path)
+        out << to_string(c.kind) << ",smooth," << p.t << "," << p.position.x << "," << p.position.y << ","
+            << p.position.z << "\n";
+    }
+  }
+  {
+    std::ofstream out(surf);
+    if (!out) throw InputError("cannot write " + surf);
+    out.precision(17);
+    out << "kind,a,b,c,K\n";  // v,x,y,z,K(closest point) and f,i,j,k,
+    for (Index v = 0; v < mesh.num_vertices(); ++v) {
+      const Vec3& p = mesh.position(v);
+      out << "v," << p.x << "," << p.y << "," << p.z << "," << surface.gaussian_curvature(surface.closest_point(p))
+          << "\n";
+    }
+    for (Index f = 0; f < mesh.num_faces(); ++f)
+      out << "f," << mesh.tail(3 * f) << "," << mesh.tail(3 * f + 1) << "," << mesh.tail(3 * f + 2) << ",\n";
+  }
+  const int rc = run_python({kPython, script.string(), traj, surf, a.plot, r.surface});
+  if (rc != 0) throw InputError("--plot: " + script.string() + " failed (exit " + std::to_string(rc) + ")");
+}
+
+nlohmann::json field_json(const FieldComparison& c) {
+  return {{"field", to_string(c.kind)},
+          {"force", {{"max", c.force_max}, {"l2", c.force_l2}}},
+          {"flux", {{"max", c.flux_max}, {"density_max", c.flux_density_max}, {"density_l2", c.flux_density_l2}}},
+          {"trajectory",
+           {{"end_time", c.end_time},
+            {"stop_reason", c.stop_reason},
+            {"crossings", c.crossings},
+            {"vertex_events", c.vertex_events},
+            {"distance_at_end", c.distance_at_end},
+            {"max_distance", c.max_distance},
+            {"holonomy_mesh", c.holonomy_mesh},
+            {"holonomy_smooth", c.holonomy_smooth},
+            {"holonomy_difference", c.holonomy_difference}}}};
+}
+
+int run_compare(const CompareArgs& a) {
+  // Usage first (exit 2), then values (exit 1).
+  const std::unique_ptr<Surface> surface = parse_surface(a.surface);
+  CompareOptions o;
+  o.fields = parse_fields(a.field);
+  o.samples = parse_compare_samples(a.samples);
+  o.sample_seed = a.seed;
+  if (a.position.empty() != a.velocity.empty())
+    throw UsageError("--position and --velocity go together");
+  if (!a.position.empty()) {
+    if (a.speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+    o.explicit_start = true;
+    o.position = parse_vec3(a.position, "--position");
+    o.velocity = parse_vec3(a.velocity, "--velocity");
+    if (!(norm(o.velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  }
+  o.mass = a.mass;
+  o.spin_momentum = a.spin_momentum;
+  o.axial_inertia = a.axial_inertia;
+  o.speed = a.speed;
+  o.time = a.time;
+  o.flux_quadrature_levels = a.flux_levels;
+  o.keep_trajectories = !a.plot.empty();
+  if (!(a.mass > 0) || !std::isfinite(a.mass)) throw InputError("--mass must be positive and finite");
+  if (!std::isfinite(a.spin_momentum)) throw InputError("--spin-momentum must be finite");
+  if (!(a.speed > 0) || !std::isfinite(a.speed)) throw InputError("--speed must be positive and finite");
+  if (!(a.time > 0) || !std::isfinite(a.time)) throw InputError("--time must be positive and finite");
+  if (a.flux_levels < 0 || a.flux_levels > 6) throw InputError("--flux-levels must be in 0..6");
+
+  std::filesystem::path script;
+  if (!a.plot.empty()) script = require_plot_tools();
+
+  GenerateOptions g;
+  g.resolution = a.resolution;
+  g.irregular = a.irregular;
+  g.seed = a.seed;
+  LoadedMesh m = load_soup(generate_mesh(*surface, g), {}, surface->spec());
+  const CompareResult r = compare_with_surface(*surface, m.mesh, o);
+
+  if (!a.plot.empty()) write_plot(a, script, *surface, m.mesh, r);
+  if (!a.output.empty()) {
+    std::ofstream out(a.output);
+    if (!out) throw InputError("cannot write " + a.output);
+    out.precision(17);
+    out << "field,faces,h,force_max,force_l2,flux_max,flux_density_max,flux_density_l2,end_time,"
+           "distance_at_end,max_distance,holonomy_mesh,holonomy_smooth,holonomy_difference,crossings\n";
+    for (const FieldComparison& c : r.fields)
+      out << to_string(c.kind) << "," << r.faces << "," << r.mean_edge_length << "," << c.force_max << ","
+          << c.force_l2 << "," << c.flux_max << "," << c.flux_density_max << "," << c.flux_density_l2 << ","
+          << c.end_time << "," << c.distance_at_end << "," << c.max_distance << "," << c.holonomy_mesh << ","
+          << c.holonomy_smooth << "," << c.holonomy_difference << "," << c.crossings << "\n";
+  }
+  if (a.json) {
+    nlohmann::json j = {{"surface", r.surface},
+                        {"resolution", a.resolution},
+                        {"irregular", a.irregular},
+                        {"vertices", r.vertices},
+                        {"faces", r.faces},
+                        {"mean_edge_length", r.mean_edge_length},
+                        {"samples", a.samples},
+                        {"mass", o.mass},
+                        {"spin_momentum", o.spin_momentum},
+                        {"time", o.time},
+                        {"start", {{"position", to_json(r.start_position)}, {"velocity", to_json(r.start_velocity)}}},
+                        {"exact_total_flux", r.exact_total_flux},
+                        {"smooth_steps", r.smooth_steps},
+                        {"fields", nlohmann::json::array()}};
+    for (const FieldComparison& c : r.fields) j["fields"].push_back(field_json(c));
+    print_json(j);
+    return 0;
+  }
+  std::printf("%s resolution %d%s: %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n",
+              r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "", unsigned(r.vertices),
+              unsigned(r.faces), r.mean_edge_length, o.time, o.spin_momentum, o.mass, norm(r.start_velocity));
+  std::printf("%-9s %11s %11s %11s %11s %11s %11s %11s %12s\n", "field", "force_max", "force_l2", "flux_max",
+              "fluxdens_l2", "dist_end", "dist_max", "t_end", "holonomy_dif");
+  for (const FieldComparison& c : r.fields)
+    std::printf("%-9s %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e %11.5g %12.4e\n", to_string(c.kind), c.force_max,
+                c.force_l2, c.flux_max, c.flux_density_l2, c.distance_at_end, c.max_distance, c.end_time,
+                c.holonomy_difference);
+  return 0;
+}
+
+void add_compare(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "compare",
+      "Compare a generated mesh of an analytic surface with the surface itself (MODEL.md section 8): the "
+      "force L|v|B of each field model against L|v|K, the flux per face against the exact integral of K "
+      "over the face's projection, and the walk against the smooth integrator from the same start.");
+  sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
+  sub->add_option("--resolution", args->resolution, "as for generate")->required();
+  sub->add_flag("--irregular", args->irregular, "jittered mesh (as for generate)");
+  sub->add_option("--seed", args->seed, "seed of the jitter and of --samples random (default 1)");
+  sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
+  sub->add_option("--mass", args->mass, "disk mass m (default 1)");
+  sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");
+  sub->add_option("--axial-inertia", args->axial_inertia, "axial moment of inertia (default 1)");
+  auto* speed = sub->add_option("--speed", args->speed, "speed at the default start (default 1)");
+  sub->add_option("--position", args->position, "start X,Y,Z (projected onto the surface)");
+  sub->add_option("--velocity", args->velocity, "start velocity X,Y,Z (projected, length kept)");
+  sub->add_option("--time", args->time, "duration T (default 5)");
+  sub->add_option("--samples", args->samples, "force sample points: centroids (default) or random");
+  sub->add_option("--flux-levels", args->flux_levels,
+                  "sub-triangle levels of the exact-flux quadrature (default 2: 16 x 7 points per face)");
+  sub->add_option("-o,--output", args->output, "table as CSV");
+  sub->add_option("--plot", args->plot, "PNG of both trajectories over the surface coloured by K");
+  sub->add_flag("--json", args->json, "one JSON object on stdout");
+  sub->callback([args, speed, &run] {
+    args->speed_given = speed->count() > 0;
+    run = [args] { return run_compare(*args); };
+  });
+}
+
+}  // namespace
+
+GG_REGISTER_COMMAND(60, add_compare);
+
+}  // namespace gg::cli

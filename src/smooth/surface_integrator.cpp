@@ -1,0 +1,121 @@
+// The embedded smooth-disk ODE with projection (MODEL.md sections 1, 7): see the header.
+#include "smooth/surface_integrator.h"
+
+#include <algorithm>
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace gg {
+
+namespace odeint = boost::numeric::odeint;
+
+SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& x, const Vec3& v,
+                                            const SmoothDiskOptions& o) {
+  const Vec3 q = surface.closest_point(x);
+  const Vec3 n = surface.normal(q);
+  const Vec3 vt = v - dot(v, n) * n;
+  const double K = surface.gaussian_curvature(q);
+  const Vec3 jv = cross(n, vt);  // J v, MODEL.md section 1
+  const Vec3 g_t = o.gravity - dot(o.gravity, n) * n;
+  const double lorentz = o.spin_momentum * K / o.mass;
+  const Vec3 a = -surface.second_fundamental_form(q, vt) * n + lorentz * jv + g_t;
+  const double v2 = norm2(vt);
+  const double rate = v2 > 0 ? -lorentz - dot(g_t, jv) / v2 : 0.0;
+  return {a, rate};
+}
+
+SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in, const Vec3& v0_in, double T,
+                                       const SmoothDiskOptions& o) {
+  if (!(o.mass > 0) || !std::isfinite(o.mass)) throw InputError("smooth disk: mass must be positive and finite");
+  if (!std::isfinite(o.spin_momentum)) throw InputError("smooth disk: spin momentum must be finite");
+  if (!is_finite(o.gravity)) throw InputError("smooth disk: gravity must be finite");
+  if (!(T >= 0) || !std::isfinite(T)) throw InputError("smooth disk: time must be non-negative and finite");
+  if (!(o.abs_tolerance > 0) || !(o.rel_tolerance > 0) || !(o.initial_dt > 0))
+    throw InputError("smooth disk: tolerances and initial step must be positive");
+  if (!(o.sample_dt >= 0) || !std::isfinite(o.sample_dt))
+    throw InputError("smooth disk: sample interval must be non-negative and finite");
+  if (!is_finite(x0_in) || !is_finite(v0_in)) throw InputError("smooth disk: start must be finite");
+
+  const Vec3 x0 = surface.closest_point(x0_in);
+  const Vec3 n0 = surface.normal(x0);
+  const Vec3 v0 = v0_in - dot(v0_in, n0) * n0;
+  if (!(norm(v0) > 0)) throw InputError("smooth disk: the start velocity has no tangent part");
+  const double speed2_0 = norm2(v0);
+
+  using State = std::array<double, 7>;  // x, v, chi
+  auto pack = [](const Vec3& x, const Vec3& v, double chi) {
+    return State{x.x, x.y, x.z, v.x, v.y, v.z, chi};
+  };
+  auto rhs = [&](const State& s, State& ds, double) {
+    const Vec3 x{s[0], s[1], s[2]}, v{s[3], s[4], s[5]};
+    const SmoothAcceleration a = smooth_disk_acceleration(surface, x, v, o);
+    ds = {v.x, v.y, v.z, a.acceleration.x, a.acceleration.y, a.acceleration.z, a.holonomy_rate};
+  };
+  auto project = [&](State& s) {
+    if (!o.project) return;
+    const Vec3 x = surface.closest_point(Vec3{s[0], s[1], s[2]});
+    const Vec3 n = surface.normal(x);
+    Vec3 v{s[3], s[4], s[5]};
+    v -= dot(v, n) * n;
+    if (o.keep_energy) {
+      // m |v|^2 / 2 - m g . x constant (MODEL.md section 6).
+      const double target2 = speed2_0 + 2 * dot(o.gravity, x - x0);
+      const double now = norm(v);
+      if (target2 > 0 && now > 0) v *= std::sqrt(target2) / now;
+    }
+    s = pack(x, v, s[6]);
+  };
+
+  SmoothTrajectory out;
+  State s = pack(x0, v0, 0.0);
+  auto emit = [&](double t) {
+    out.samples.push_back({t, Vec3{s[0], s[1], s[2]}, Vec3{s[3], s[4], s[5]}, s[6]});
+  };
+  emit(0.0);
+  if (T == 0) return out;
+
+  auto stepper = odeint::make_controlled(o.abs_tolerance, o.rel_tolerance, odeint::runge_kutta_dopri5<State>());
+  double t = 0;
+  double dt = std::min(o.initial_dt, T);
+  const double sample_dt = o.sample_dt > 0 ? o.sample_dt : T;
+  long long k = 1;
+  // Guards a step size collapse (a singular point such as the cone's apex).
+  constexpr long long kMaxRejectsInARow = 200;
+  while (t < T) {
+    double t_next = std::min(T, double(k) * sample_dt);
+    if (T - t_next <= 1e-12 * T) t_next = T;  // k dt = T up to rounding: one last sample, at T
+    while (t < t_next) {
+      const bool landing = t + dt >= t_next;
+      double h = landing ? t_next - t : dt;
+      long long rejects = 0;
+      for (;;) {
+        if (stepper.try_step(rhs, s, t, h) == odeint::success) {
+          // t advanced by the tried step, h is the suggested next step. A landing step that
+          // was shorter than dt does not shrink the next one.
+          if (landing && rejects == 0) {
+            t = t_next;
+            dt = std::max(dt, h);
+          } else {
+            dt = h;
+          }
+          break;
+        }
+        ++out.rejected_steps;
+        if (++rejects > kMaxRejectsInARow || !(h > 0))
+          throw InputError("smooth disk: step size collapsed at t = " + std::to_string(t) +
+                           " (a singular point of the surface?)");
+      }
+      ++out.steps;
+      project(s);
+    }
+    emit(t);
+    ++k;
+  }
+  return out;
+}
+
+}  // namespace gg

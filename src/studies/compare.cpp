@@ -1,0 +1,306 @@
+// Discrete against smooth, MODEL.md section 8: see compare.h.
+#include "studies/compare.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+
+#include "core/error.h"
+#include "dynamics/locate.h"
+#include "dynamics/walk.h"
+#include "smooth/surface_integrator.h"
+
+namespace gg {
+
+using std::numbers::pi;
+
+CompareSamples parse_compare_samples(const std::string& name) {
+  if (name == "centroids") return CompareSamples::centroids;
+  if (name == "random") return CompareSamples::random;
+  throw UsageError("unknown --samples '" + name + "' (expected centroids or random)");
+}
+
+void default_start(const Surface& surface, double speed, Vec3& position, Vec3& velocity) {
+  const ParameterDomain d = surface.domain();
+  // Irrational fractions of the domain: never a vertex of a structured grid.
+  const double fu = 0.6 * (std::sqrt(5.0) - 1) / 2, fv = 0.5 + 0.03 * std::sqrt(2.0);  // 0.3708, 0.5424
+  const double u = d.u_min + fu * (d.u_max - d.u_min), v = d.v_min + fv * (d.v_max - d.v_min);
+  position = surface.point(u, v);
+  const Vec3 eu = normalized(surface.point_du(u, v)), ev = normalized(surface.point_dv(u, v));
+  velocity = speed * normalized(std::cos(0.3) * eu + std::sin(0.3) * ev);
+}
+
+namespace {
+
+// The 7-point degree-5 rule on the triangle (Radon 1948; Dunavant 1985, degree 5):
+// barycentric points and weights summing to 1.
+struct TriangleRule {
+  std::array<std::array<double, 3>, 7> point;
+  std::array<double, 7> weight;
+};
+const TriangleRule& degree5_rule() {
+  static const TriangleRule rule = [] {
+    const double s = std::sqrt(15.0);
+    const double a1 = (6 - s) / 21, b1 = (9 + 2 * s) / 21, w1 = (155 - s) / 1200;
+    const double a2 = (6 + s) / 21, b2 = (9 - 2 * s) / 21, w2 = (155 + s) / 1200;
+    TriangleRule r;
+    r.point = {{{1.0 / 3, 1.0 / 3, 1.0 / 3},
+                {a1, a1, b1}, {a1, b1, a1}, {b1, a1, a1},
+                {a2, a2, b2}, {a2, b2, a2}, {b2, a2, a2}}};
+    r.weight = {9.0 / 40, w1, w1, w1, w2, w2, w2};
+    return r;
+  }();
+  return rule;
+}
+
+// K(X) times the area element of the projection at x = p0 + b1 e1 + b2 e2.
+double projected_curvature_density(const Surface& surface, const Vec3& x, const Vec3& e1xe2) {
+  const Vec3 X = surface.closest_point(x);
+  const Vec3 n = surface.normal(X);
+  const double d = dot(x - X, n);
+  Vec3 t1 = std::abs(n.x) < 0.8 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  t1 = normalized(t1 - dot(t1, n) * n);
+  const Vec3 t2 = cross(n, t1);
+  const double trace = surface.second_fundamental_form(X, t1) + surface.second_fundamental_form(X, t2);
+  const double K = surface.gaussian_curvature(X);
+  return K * std::abs(dot(e1xe2, n)) / (1 + d * trace + d * d * K);
+}
+
+double wrap_pi(double a) { return std::remainder(a, 2 * pi); }
+
+// Collects the walk's samples: positions at the interval samples, chi over all samples.
+class CompareSink final : public WalkSampleSink {
+ public:
+  CompareSink(const WalkSurface& s, double dt) : surface_(s), dt_(dt) {}
+  void on_sample(const WalkSample& sample) override {
+    const WalkState& st = sample.state;
+    const double q = st.holonomy - std::arg(st.velocity);
+    if (first_) {
+      q_prev_ = q;
+      chi_ = 0;
+      first_ = false;
+    } else {
+      chi_ += wrap_pi(q - q_prev_);
+      q_prev_ = q;
+    }
+    if (sample.kind == SampleKind::start || sample.kind == SampleKind::interval) {
+      const long long k = std::llround(st.t / dt_);
+      if (std::abs(st.t - double(k) * dt_) <= 1e-9 * dt_) interval_.push_back({k, surface_.position_3d(st)});
+    }
+    last_position_ = surface_.position_3d(st);
+    last_t_ = st.t;
+  }
+  struct Interval {
+    long long k;
+    Vec3 x;
+  };
+  std::vector<Interval> interval_;
+  double chi_ = 0, last_t_ = 0;
+  Vec3 last_position_;
+
+ private:
+  const WalkSurface& surface_;
+  double dt_;
+  bool first_ = true;
+  double q_prev_ = 0;
+};
+
+}  // namespace
+
+double exact_face_flux(const Surface& surface, const Vec3& p0, const Vec3& p1, const Vec3& p2, int levels) {
+  if (levels < 0 || levels > 8) throw InputError("flux quadrature levels must be in 0..8");
+  const TriangleRule& rule = degree5_rule();
+  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const Vec3 e1xe2 = cross(e1, e2);
+  const int n = 1 << levels;
+  const double inv_n = 1.0 / n;
+  double sum = 0;
+  auto sub_triangle = [&](double u0, double v0, double u1, double v1, double u2, double v2) {
+    double s = 0;
+    for (int q = 0; q < 7; ++q) {
+      const auto& l = rule.point[q];
+      const double b1 = l[0] * u0 + l[1] * u1 + l[2] * u2, b2 = l[0] * v0 + l[1] * v1 + l[2] * v2;
+      s += rule.weight[q] * projected_curvature_density(surface, p0 + b1 * e1 + b2 * e2, e1xe2);
+    }
+    sum += s;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      const double u = i * inv_n, v = j * inv_n;
+      sub_triangle(u, v, u + inv_n, v, u, v + inv_n);
+      if (i + j < n - 1) sub_triangle(u + inv_n, v, u + inv_n, v + inv_n, u, v + inv_n);
+    }
+  // Each sub-triangle has area 1 / (2 n^2) in the (b1, b2) domain.
+  return sum * 0.5 * inv_n * inv_n;
+}
+
+CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& mesh, const CompareOptions& o) {
+  if (!(o.mass > 0) || !std::isfinite(o.mass)) throw InputError("--mass must be positive and finite");
+  if (!std::isfinite(o.spin_momentum)) throw InputError("--spin-momentum must be finite");
+  if (!(o.axial_inertia > 0) || !std::isfinite(o.axial_inertia))
+    throw InputError("--axial-inertia must be positive and finite");
+  if (!(o.time > 0) || !std::isfinite(o.time)) throw InputError("--time must be positive and finite");
+  if (o.trajectory_samples < 1) throw InputError("trajectory samples must be at least 1");
+  if (o.fields.empty()) throw InputError("no field model to compare");
+  if (mesh.num_faces() == 0) throw InputError("the mesh has no faces");
+  // J v = n x v on both sides only if the mesh is oriented like the surface's normal.
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Vec3 p0 = mesh.position(mesh.tail(3 * f)), p1 = mesh.position(mesh.tail(3 * f + 1)),
+               p2 = mesh.position(mesh.tail(3 * f + 2));
+    const Vec3 x = (p0 + p1 + p2) / 3.0;
+    if (!(dot(cross(p1 - p0, p2 - p0), surface.normal(surface.closest_point(x))) > 0))
+      throw InputError("face " + std::to_string(f) + " of the mesh is oriented against the surface normal of " +
+                       surface.spec());
+  }
+
+  CompareResult r;
+  r.surface = surface.spec();
+  r.vertices = mesh.num_vertices();
+  r.faces = mesh.num_faces();
+  {
+    double sum = 0;  // mean over edges (each once)
+    for (Index e = 0; e < mesh.num_edges(); ++e) {
+      const Index h = mesh.edge_halfedge(e);
+      sum += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+    }
+    r.mean_edge_length = mesh.num_edges() ? sum / mesh.num_edges() : 0;
+  }
+
+  // Start on the smooth surface.
+  Vec3 x0, v0;
+  if (o.explicit_start) {
+    if (!is_finite(o.position) || !is_finite(o.velocity)) throw InputError("--position / --velocity must be finite");
+    x0 = surface.closest_point(o.position);
+    const Vec3 n = surface.normal(x0);
+    v0 = o.velocity - dot(o.velocity, n) * n;
+    if (!(norm(v0) > 0)) throw InputError("--velocity has no part tangent to the surface at the start");
+    v0 = v0 * (norm(o.velocity) / norm(v0));
+  } else {
+    if (!(o.speed > 0) || !std::isfinite(o.speed)) throw InputError("--speed must be positive and finite");
+    default_start(surface, o.speed, x0, v0);
+  }
+  r.start_position = x0;
+  r.start_velocity = v0;
+  const double speed = norm(v0);
+  const double force_scale = std::abs(o.spin_momentum) * speed;
+
+  // Sample points (one per face) and exact curvature there; exact flux per face.
+  std::vector<std::array<double, 2>> bary(mesh.num_faces(), {1.0 / 3, 1.0 / 3});
+  if (o.samples == CompareSamples::random) {
+    std::mt19937_64 rng(o.sample_seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    for (auto& b : bary) {
+      double r1 = U(rng), r2 = U(rng);
+      if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+      b = {r1, r2};
+    }
+  }
+  std::vector<double> K_exact(mesh.num_faces()), flux_exact(mesh.num_faces()), area(mesh.num_faces());
+  double total_area = 0, total_flux = 0;
+  for (Index f = 0; f < mesh.num_faces(); ++f) {
+    const Vec3 p0 = mesh.position(mesh.tail(3 * f)), p1 = mesh.position(mesh.tail(3 * f + 1)),
+               p2 = mesh.position(mesh.tail(3 * f + 2));
+    const Vec3 x = p0 + bary[f][0] * (p1 - p0) + bary[f][1] * (p2 - p0);
+    K_exact[f] = surface.gaussian_curvature(surface.closest_point(x));
+    flux_exact[f] = exact_face_flux(surface, p0, p1, p2, o.flux_quadrature_levels);
+    area[f] = 0.5 * norm(cross(p1 - p0, p2 - p0));
+    total_area += area[f];
+    total_flux += flux_exact[f];
+  }
+  r.exact_total_flux = total_flux;
+
+  // The smooth trajectory (independent of the field model).
+  const double dt = o.time / o.trajectory_samples;
+  SmoothDiskOptions so;
+  so.mass = o.mass;
+  so.spin_momentum = o.spin_momentum;
+  so.sample_dt = dt;
+  const SmoothTrajectory smooth = integrate_smooth_disk(surface, x0, v0, o.time, so);
+  r.smooth_steps = smooth.steps;
+
+  double min_edge = std::numeric_limits<double>::infinity();
+  for (Index h = 0; h < mesh.num_interior_halfedges(); ++h)
+    min_edge = std::min(min_edge, norm(mesh.position(mesh.tail(mesh.next(h))) - mesh.position(mesh.tail(h))));
+
+  for (const FieldModelKind kind : o.fields) {
+    FieldComparison c;
+    c.kind = kind;
+    const FieldModel field = FieldModel::build(mesh, kind);
+    double force_sq = 0, density_sq = 0;
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const double e = force_scale * std::abs(field.field_at(f, bary[f][0], bary[f][1]) - K_exact[f]);
+      c.force_max = std::max(c.force_max, e);
+      force_sq += area[f] * e * e;
+      const double df = std::abs(field.flux(f) - flux_exact[f]);
+      c.flux_max = std::max(c.flux_max, df);
+      const double dd = force_scale * df / area[f];
+      c.flux_density_max = std::max(c.flux_density_max, dd);
+      density_sq += area[f] * dd * dd;
+    }
+    c.force_l2 = std::sqrt(force_sq / total_area);
+    c.flux_density_l2 = std::sqrt(density_sq / total_area);
+
+    const DiskParameters disk{o.mass, o.spin_momentum, o.axial_inertia};
+    const WalkSurface ws = WalkSurface::build(mesh, field, disk, Vec3{});
+    const WalkState start = start_state(ws, x0, v0);
+    {
+      // A start on a mesh vertex has no face to start in and no incoming direction for
+      // the straightest continuation: refused rather than resolved arbitrarily.
+      const Complex* c = ws.frames().corners(start.face);
+      auto cross2 = [](Complex u, Complex w) { return std::imag(std::conj(u) * w); };
+      const Complex p = start.position;
+      const double area2 = cross2(c[1] - c[0], c[2] - c[0]);
+      const double l1 = cross2(p - c[0], c[2] - c[0]) / area2, l2 = cross2(c[1] - c[0], p - c[0]) / area2;
+      const double l0 = 1 - l1 - l2;
+      if (std::max({l0, l1, l2}) > 1 - 1e-9)
+        throw InputError("the start lies on a vertex of the mesh (within 1e-9 of its edge length): move --position");
+    }
+    WalkLimits limits;
+    limits.max_time = o.time;
+    limits.crossing_cap_base = 1e7;
+    limits.crossing_cap_per_time = 1e4 * speed / std::max(min_edge, 1e-300);
+    WalkOptions wo;
+    wo.sample_dt = dt;
+    CompareSink sink(ws, dt);
+    const WalkResult wr = walk(ws, start, limits, wo, &sink);
+    c.stop_reason = to_string(wr.stop_reason);
+    c.crossings = wr.crossings;
+    c.vertex_events = wr.vertex_events;
+    c.end_time = wr.final.t;
+    c.holonomy_mesh = sink.chi_;
+    for (const auto& s : sink.interval_) {
+      if (s.k < 0 || std::size_t(s.k) >= smooth.samples.size()) continue;
+      const SmoothSample& ss = smooth.samples[std::size_t(s.k)];
+      c.max_distance = std::max(c.max_distance, norm(s.x - ss.position));
+      if (o.keep_trajectories) {
+        c.mesh_path.push_back({ss.t, s.x});
+      }
+    }
+    // The smooth state at the walk's end time (T, or where it stopped).
+    Vec3 smooth_end = smooth.samples.back().position;
+    double smooth_chi = smooth.samples.back().holonomy;
+    if (c.end_time < o.time * (1 - 1e-12)) {
+      SmoothDiskOptions so_end = so;
+      so_end.sample_dt = 0;
+      const SmoothTrajectory part = integrate_smooth_disk(surface, x0, v0, c.end_time, so_end);
+      smooth_end = part.samples.back().position;
+      smooth_chi = part.samples.back().holonomy;
+    }
+    c.distance_at_end = norm(sink.last_position_ - smooth_end);
+    c.max_distance = std::max(c.max_distance, c.distance_at_end);
+    c.holonomy_smooth = smooth_chi;
+    c.holonomy_difference = c.holonomy_mesh - c.holonomy_smooth;
+    if (o.keep_trajectories) {
+      c.mesh_path.push_back({sink.last_t_, sink.last_position_});
+      for (const SmoothSample& ss : smooth.samples)
+        if (ss.t <= c.end_time * (1 + 1e-12)) c.smooth_path.push_back({ss.t, ss.position});
+    }
+    r.fields.push_back(std::move(c));
+  }
+  return r;
+}
+
+}  // namespace gg

@@ -1,0 +1,101 @@
+// Discrete against smooth (MODEL.md section 8): on a mesh generated from an analytic
+// surface, the force field of each field model against the exact L |v| K, the flux per
+// face against the exact integral of K over the face's projection onto the surface, and
+// the walk (dynamics/walk.h) against the smooth integrator (smooth/surface_integrator.h)
+// from the same start. Only this layer sees both the mesh and the exact surface.
+//
+// Spin holonomy, compared the same way on both sides: chi(t) = the angle from the
+// velocity direction to the parallel-transported marked radius of the disk, minus its
+// initial value, unwrapped. Mesh: psi - omega_a t is the accumulated transport rotation
+// (WalkState::holonomy) measured in the current face's frame, and so is arg(velocity),
+// so chi = holonomy - (arg velocity - arg velocity_0), unwrapped over every sample the
+// walk reports (crossings included, where both jump by the same transport angle).
+// Smooth: chi' = -(D_t v . J v) / |v|^2, integrated with the ODE. Without gravity both
+// are minus the integral of the (discrete / exact) geodesic turning of the path.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+#include "geometry/field_model.h"
+#include "mesh/halfedge_mesh.h"
+#include "surfaces/surface.h"
+
+namespace gg {
+
+enum class CompareSamples { centroids, random };
+// "centroids" | "random"; anything else is a UsageError.
+CompareSamples parse_compare_samples(const std::string& name);
+
+struct CompareOptions {
+  std::vector<FieldModelKind> fields{FieldModelKind::face};
+  CompareSamples samples = CompareSamples::centroids;
+  unsigned long long sample_seed = 1;  // random: one uniform point per face
+  double mass = 1.0;
+  double spin_momentum = 1.0;  // L
+  double axial_inertia = 1.0;
+  // Start: explicit (position projected onto the surface, velocity onto its tangent
+  // plane, its length kept), or the default point of default_start() at `speed`.
+  bool explicit_start = false;
+  Vec3 position{}, velocity{};
+  double speed = 1.0;
+  double time = 5.0;         // T
+  int trajectory_samples = 400;  // samples at T / trajectory_samples on both sides
+  // Sub-triangle levels of the flux quadrature: 4^levels copies of the 7-point
+  // degree-5 rule per face.
+  int flux_quadrature_levels = 2;
+  bool keep_trajectories = false;  // fill FieldComparison::mesh_path / smooth_path
+};
+
+struct PathPoint {
+  double t;
+  Vec3 position;
+};
+
+struct FieldComparison {
+  FieldModelKind kind;
+  // Force L |v| B(x) - L |v| K(closest point), over the sample points.
+  double force_max = 0, force_l2 = 0;  // l2: area-weighted RMS
+  // Flux per face Phi_f - integral of K over the face's projection.
+  double flux_max = 0;                          // max_f |dPhi_f|
+  double flux_density_max = 0, flux_density_l2 = 0;  // L |v| dPhi_f / A_f: max, area-weighted RMS
+  // Trajectory.
+  double end_time = 0;  // T, or earlier if the walk stopped (boundary)
+  std::string stop_reason;
+  unsigned long long crossings = 0, vertex_events = 0;
+  double distance_at_end = 0, max_distance = 0;
+  double holonomy_mesh = 0, holonomy_smooth = 0, holonomy_difference = 0;
+  std::vector<PathPoint> mesh_path, smooth_path;
+};
+
+struct CompareResult {
+  std::string surface;  // spec
+  Index vertices = 0, faces = 0;
+  double mean_edge_length = 0;
+  Vec3 start_position, start_velocity;  // on the smooth surface
+  double exact_total_flux = 0;          // sum over faces of the exact integrals
+  long long smooth_steps = 0;
+  std::vector<FieldComparison> fields;
+};
+
+// The default start: the surface point at 0.3708 / 0.5424 of its parameter domain
+// (irrational fractions: never a vertex of a structured grid), heading
+// 0.3 rad from the u-direction towards the v-direction (a generic point, no symmetry).
+void default_start(const Surface& surface, double speed, Vec3& position, Vec3& velocity);
+
+// Exact integral of K over the projection (closest_point) of the triangle (p0, p1, p2)
+// onto the surface: over the barycentric domain, K(X) times the area element
+// |(e1 x e2) . n| / det(I + d S) of the projection X = closest(x), x = X + d n
+// (dx = (I + d S) dX), det(I + d S) = 1 + d tr S + d^2 K; the 7-point degree-5 rule on
+// 4^levels sub-triangles. Accuracy at levels = 2, measured on icospheres against
+// Girard's spherical excess (tests/test_compare.cpp): relative error per face 1e-7
+// (regular) / 9e-7 (irregular) on the 20 faces of a level-0 icosphere, 7e-9 / 2.4e-8 at
+// level 1, 3e-12 / 3e-11 at level 3: it falls like h^5 to h^6 (the rule's degree).
+double exact_face_flux(const Surface& surface, const Vec3& p0, const Vec3& p1, const Vec3& p2, int levels);
+
+// Everything above for mesh (which must approximate surface: every vertex on it).
+// Throws InputError for bad parameters (non-positive mass, time, ...).
+CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& mesh, const CompareOptions& options);
+
+}  // namespace gg
