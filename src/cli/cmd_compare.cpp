@@ -19,6 +19,7 @@
 
 #include "cli/command.h"
 #include "cli/common.h"
+#include "cli/plot.h"
 #include "core/error.h"
 #include "mesh/load.h"
 #include "studies/compare.h"
@@ -27,7 +28,6 @@
 namespace gg::cli {
 namespace {
 
-constexpr const char* kPython = "/usr/bin/python3";
 
 struct CompareArgs {
   std::string surface, field = "face", samples = "centroids", position, velocity, output, plot;
@@ -39,59 +39,8 @@ struct CompareArgs {
   bool speed_given = false;
 };
 
-std::vector<FieldModelKind> parse_fields(const std::string& name) {
-  if (name == "all")
-    return {FieldModelKind::face, FieldModelKind::linear, FieldModelKind::vertex, FieldModelKind::galerkin};
-  return {parse_field_model_kind(name)};
-}
 
-// tools/plot_compare.py: $GG_TOOLS_DIR, else the first tools/ found walking up from the
-// executable's directory (build trees live inside the source tree).
-std::filesystem::path find_plot_script() {
-  if (const char* dir = std::getenv("GG_TOOLS_DIR")) {
-    const std::filesystem::path p = std::filesystem::path(dir) / "plot_compare.py";
-    if (std::filesystem::exists(p)) return p;
-  }
-  std::error_code ec;
-  std::filesystem::path d = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
-  for (int i = 0; !ec && i < 8 && !d.empty(); ++i, d = d.parent_path()) {
-    const std::filesystem::path p = d / "tools" / "plot_compare.py";
-    if (std::filesystem::exists(p)) return p;
-    if (d == d.parent_path()) break;
-  }
-  return {};
-}
-
-int run_python(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  std::cout.flush();
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    // The script's chatter goes to stderr: stdout may be one JSON object.
-    dup2(STDERR_FILENO, STDOUT_FILENO);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// Fails early (before the computation) if the plot cannot be made.
-std::filesystem::path require_plot_tools() {
-  if (access(kPython, X_OK) != 0)
-    throw InputError(std::string("--plot needs ") + kPython + " (Debian package python3), which is missing");
-  if (run_python({kPython, "-c", "import matplotlib"}) != 0)
-    throw InputError(std::string("--plot needs matplotlib for ") + kPython +
-                     " (Debian package python3-matplotlib), which is missing");
-  const std::filesystem::path script = find_plot_script();
-  if (script.empty())
-    throw InputError("--plot: tools/plot_compare.py not found (set GG_TOOLS_DIR to the tools directory)");
-  return script;
-}
+std::filesystem::path require_plot_tools() { return require_plot_script("plot_compare.py"); }
 
 void write_plot(const CompareArgs& a, const std::filesystem::path& script, const Surface& surface,
                 const HalfedgeMesh& mesh, const CompareResult& r) {
@@ -147,7 +96,7 @@ int run_compare(const CompareArgs& a) {
   // Usage first (exit 2), then values (exit 1).
   const std::unique_ptr<Surface> surface = parse_surface(a.surface);
   CompareOptions o;
-  o.fields = parse_fields(a.field);
+  o.fields = parse_field_model_kinds(a.field);
   o.samples = parse_compare_samples(a.samples);
   o.sample_seed = a.seed;
   if (a.position.empty() != a.velocity.empty())

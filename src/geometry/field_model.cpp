@@ -54,6 +54,12 @@ std::vector<double> solve_p1_projection(const HalfedgeMesh& mesh, const std::vec
 
 }  // namespace
 
+std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name) {
+  if (name == "all")
+    return {FieldModelKind::face, FieldModelKind::linear, FieldModelKind::vertex, FieldModelKind::galerkin};
+  return {parse_field_model_kind(name)};
+}
+
 FieldModelKind parse_field_model_kind(const std::string& name) {
   if (name == "face") return FieldModelKind::face;
   if (name == "linear") return FieldModelKind::linear;

@@ -30,6 +30,8 @@ enum class FieldModelKind { face, linear, vertex, galerkin };
 
 // "face" | "linear" | "vertex" | "galerkin"; anything else is a UsageError.
 FieldModelKind parse_field_model_kind(const std::string& name);
+// As parse_field_model_kind, and "all" for the four models in the order above.
+std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name);
 const char* to_string(FieldModelKind kind);
 
 class FieldModel {

@@ -1,0 +1,176 @@
+// gyrogauss converge SURFACE --levels K [--start-level J] [--irregular] [--seed S]
+//     [--quantity pointwise|weak|force|trajectory|holonomy] [--field face|linear|vertex|galerkin|all]
+//     [--time T] [-o TABLE.csv] [--plot PLOT.png] [--json]
+// A refinement study of one error quantity (MODEL.md section 8; studies/converge.h).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/common.h"
+#include "cli/plot.h"
+#include "core/error.h"
+#include "studies/converge.h"
+#include "surfaces/surface.h"
+
+namespace gg::cli {
+namespace {
+
+
+struct ConvergeArgs {
+  std::string surface, quantity = "trajectory", field = "face", output, plot;
+  int levels = 0, start_level = -1;
+  bool irregular = false, json = false;
+  unsigned long long seed = 1;
+  double time = 5;
+};
+
+
+std::filesystem::path require_plot_tools() { return require_plot_script("plot_converge.py"); }
+
+void write_csv(const std::string& path, const ConvergeResult& r) {
+  std::ofstream out(path);
+  if (!out) throw InputError("cannot write " + path);
+  out.precision(17);
+  out << "series,level,resolution,faces,h,error,observed_order\n";
+  for (std::size_t s = 0; s < r.series.size(); ++s)
+    for (std::size_t k = 0; k < r.levels.size(); ++k) {
+      const ConvergeLevel& L = r.levels[k];
+      out << r.series[s].name << "," << k << "," << L.resolution << "," << L.faces << "," << L.h << ","
+          << L.errors[s] << ",";
+      if (k > 0 && std::isfinite(r.series[s].observed_orders[k - 1])) out << r.series[s].observed_orders[k - 1];
+      out << "\n";
+    }
+}
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+int run_converge(const ConvergeArgs& a) {
+  const std::unique_ptr<Surface> surface = parse_surface(a.surface);  // usage errors first
+  ConvergeOptions o;
+  o.quantity = parse_converge_quantity(a.quantity);
+  o.fields = parse_field_model_kinds(a.field);
+  o.levels = a.levels;
+  o.start_level = a.start_level;
+  o.irregular = a.irregular;
+  o.seed = a.seed;
+  o.time = a.time;
+  if (!(a.time > 0) || !std::isfinite(a.time)) throw InputError("--time must be positive and finite");
+  converge_resolutions(*surface, o);  // level checks before any work
+  std::filesystem::path script;
+  if (!a.plot.empty()) script = require_plot_tools();
+  if (isatty(STDERR_FILENO))
+    o.progress = [](int k, int n, std::size_t faces) {
+      std::fprintf(stderr, "\rconverge: level %d/%d (%zu faces)...   ", k + 1, n, faces);
+      std::fflush(stderr);
+    };
+  const ConvergeResult r = run_convergence_study(*surface, o);
+  if (o.progress) std::fprintf(stderr, "\rconverge: %zu levels done.                         \n", r.levels.size());
+
+  if (!a.output.empty()) write_csv(a.output, r);
+  if (!a.plot.empty()) {
+    const std::string csv = a.plot + ".csv";
+    write_csv(csv, r);
+    const std::string title = r.surface + (r.irregular ? " irregular" : " regular") + ", " + to_string(r.quantity);
+    const int rc = run_python({kPython, script.string(), csv, a.plot, title});
+    if (rc != 0) throw InputError("--plot: " + script.string() + " failed (exit " + std::to_string(rc) + ")");
+  }
+  if (a.json) {
+    nlohmann::json levels = nlohmann::json::array();
+    for (std::size_t k = 0; k < r.levels.size(); ++k) {
+      const ConvergeLevel& L = r.levels[k];
+      nlohmann::json errs = nlohmann::json::object(), orders = nlohmann::json::object();
+      for (std::size_t s = 0; s < r.series.size(); ++s) {
+        errs[r.series[s].name] = L.errors[s];
+        orders[r.series[s].name] = k > 0 ? number_or_null(r.series[s].observed_orders[k - 1]) : nullptr;
+      }
+      levels.push_back({{"level", k},
+                        {"resolution", L.resolution},
+                        {"h", L.h},
+                        {"faces", L.faces},
+                        {"error", L.errors[0]},
+                        {"observed_order", orders[r.series[0].name]},
+                        {"errors", errs},
+                        {"observed_orders", orders}});
+      if (!L.max_distances.empty()) {
+        nlohmann::json md = nlohmann::json::object();
+        for (std::size_t s = 0; s < r.series.size(); ++s) md[r.series[s].name] = L.max_distances[s];
+        levels.back()["max_distance"] = L.max_distances[0];
+        levels.back()["max_distances"] = md;
+      }
+    }
+    nlohmann::json models = nlohmann::json::array();
+    for (const ConvergeSeries& s : r.series) {
+      nlohmann::json po = nlohmann::json::array();
+      for (double p : s.observed_orders) po.push_back(number_or_null(p));
+      models.push_back({{"field", s.name}, {"observed_order", number_or_null(s.fitted_order)}, {"observed_orders", po}});
+      if (r.quantity == ConvergeQuantity::trajectory)
+        models.back()["max_distance_observed_order"] = number_or_null(s.max_distance_fitted_order);
+    }
+    print_json({{"surface", r.surface},
+                {"quantity", to_string(r.quantity)},
+                {"irregular", r.irregular},
+                {"seed", a.seed},
+                {"time", r.time},
+                {"levels", levels},
+                {"observed_order", number_or_null(r.series[0].fitted_order)},
+                {"models", models}});
+    return 0;
+  }
+  std::printf("%s%s, quantity %s%s\n", r.surface.c_str(), r.irregular ? " irregular" : " regular",
+              to_string(r.quantity),
+              depends_on_field_model(r.quantity) ? (", T = " + std::to_string(r.time)).c_str() : "");
+  for (std::size_t s = 0; s < r.series.size(); ++s) {
+    std::printf("%s\n%6s %12s %10s %12s %7s\n", r.series[s].name.c_str(), "res", "h", "faces", "error", "order");
+    for (std::size_t k = 0; k < r.levels.size(); ++k) {
+      const ConvergeLevel& L = r.levels[k];
+      std::printf("%6d %12.5e %10zu %12.5e", L.resolution, L.h, L.faces, L.errors[s]);
+      if (k > 0) std::printf(" %7.3f", r.series[s].observed_orders[k - 1]);
+      std::printf("\n");
+    }
+    std::printf("fitted order: %.3f\n", r.series[s].fitted_order);
+    if (r.quantity == ConvergeQuantity::trajectory) {
+      std::printf("max distance over [0, T]:");
+      for (const ConvergeLevel& L : r.levels) std::printf(" %.4e", L.max_distances[s]);
+      std::printf("; fitted order %.3f\n", r.series[s].max_distance_fitted_order);
+    }
+  }
+  return 0;
+}
+
+void add_converge(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<ConvergeArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "converge",
+      "Convergence study on a refinement sequence of an analytic surface (MODEL.md section 8): error per "
+      "level, observed order between levels and least-squares fitted order.");
+  sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
+  sub->add_option("--levels", args->levels, "number of refinement levels K (>= 2)")->required();
+  sub->add_option("--start-level", args->start_level,
+                  "first resolution: icosphere level for spheres/ellipsoids (default 2), else grid segments "
+                  "(default 16); each level halves h");
+  sub->add_flag("--irregular", args->irregular, "jittered meshes (as for generate)");
+  sub->add_option("--seed", args->seed, "seed of the jitter (default 1)");
+  sub->add_option("--quantity", args->quantity, "pointwise, weak, force, trajectory (default) or holonomy");
+  sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
+  sub->add_option("--time", args->time, "T of trajectory and holonomy (default 5)");
+  sub->add_option("-o,--output", args->output, "table as CSV");
+  sub->add_option("--plot", args->plot, "log-log PNG of error against h");
+  sub->add_flag("--json", args->json, "one JSON object on stdout");
+  sub->callback([args, &run] { run = [args] { return run_converge(*args); }; });
+}
+
+}  // namespace
+
+GG_REGISTER_COMMAND(70, add_converge);
+
+}  // namespace gg::cli

@@ -1,0 +1,216 @@
+// Convergence studies, MODEL.md section 8 (see converge.h).
+#include "studies/converge.h"
+
+#include <boost/math/quadrature/gauss.hpp>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "geometry/compensated_sum.h"
+#include "geometry/curvature.h"
+#include "mesh/halfedge_mesh.h"
+#include "mesh/load.h"
+#include "studies/compare.h"
+#include "surfaces/surface.h"
+
+namespace gg {
+namespace {
+
+bool is_icosphere_surface(const Surface& s) { return s.name() == "sphere" || s.name() == "ellipsoid"; }
+
+int default_start(const Surface& s) { return is_icosphere_surface(s) ? 2 : 16; }
+
+// Mean length over the face edges (each interior edge counted once per side; on a
+// closed mesh this is the mean edge length).
+double mean_face_edge_length(const HalfedgeMesh& mesh) {
+  double sum = 0;
+  const Index F = mesh.num_faces();
+  for (Index f = 0; f < F; ++f)
+    for (int i = 0; i < 3; ++i)
+      sum += norm(mesh.position(mesh.tail(3 * f + (i + 1) % 3)) - mesh.position(mesh.tail(3 * f + i)));
+  return F ? sum / (3.0 * F) : 0.0;
+}
+
+}  // namespace
+
+ConvergeQuantity parse_converge_quantity(const std::string& name) {
+  if (name == "pointwise") return ConvergeQuantity::pointwise;
+  if (name == "weak") return ConvergeQuantity::weak;
+  if (name == "force") return ConvergeQuantity::force;
+  if (name == "trajectory") return ConvergeQuantity::trajectory;
+  if (name == "holonomy") return ConvergeQuantity::holonomy;
+  throw UsageError("unknown quantity '" + name + "' (pointwise, weak, force, trajectory or holonomy)");
+}
+
+const char* to_string(ConvergeQuantity q) {
+  switch (q) {
+    case ConvergeQuantity::pointwise: return "pointwise";
+    case ConvergeQuantity::weak: return "weak";
+    case ConvergeQuantity::force: return "force";
+    case ConvergeQuantity::trajectory: return "trajectory";
+    case ConvergeQuantity::holonomy: return "holonomy";
+  }
+  return "?";
+}
+
+bool depends_on_field_model(ConvergeQuantity q) {
+  return q != ConvergeQuantity::pointwise && q != ConvergeQuantity::weak;
+}
+
+double weak_test_function(const Vec3& p) { return std::exp(p.x / 3.0) * (1.0 + 0.5 * p.z) + p.y * p.y / 5.0; }
+
+double weak_reference_integral(const Surface& surface) {
+  using Rule = boost::math::quadrature::gauss<double, 20>;
+  const ParameterDomain d = surface.domain();
+  constexpr int kPanels = 16;
+  const double du = (d.u_max - d.u_min) / kPanels, dv = (d.v_max - d.v_min) / kPanels;
+  CompensatedSum total;
+  for (int i = 0; i < kPanels; ++i) {
+    const double u0 = d.u_min + i * du;
+    for (int j = 0; j < kPanels; ++j) {
+      const double v0 = d.v_min + j * dv;
+      total.add(Rule::integrate(
+          [&](double u) {
+            return Rule::integrate(
+                [&](double v) {
+                  const Vec3 p = surface.point(u, v);
+                  const double dA = norm(cross(surface.point_du(u, v), surface.point_dv(u, v)));
+                  return surface.gaussian_curvature(p) * weak_test_function(p) * dA;
+                },
+                v0, v0 + dv);
+          },
+          u0, u0 + du));
+    }
+  }
+  return total.value();
+}
+
+std::vector<int> converge_resolutions(const Surface& surface, const ConvergeOptions& o) {
+  if (o.levels < 2) throw InputError("--levels must be at least 2 (an order needs two levels)");
+  const bool ico = is_icosphere_surface(surface);
+  const int start = o.start_level < 0 ? default_start(surface) : o.start_level;
+  if (ico ? start > kMaxIcosphereLevel : (start < kMinSegments || start > kMaxSegments))
+    throw InputError("--start-level " + std::to_string(start) + " out of range (" +
+                     (ico ? "icosphere level 0.." + std::to_string(kMaxIcosphereLevel)
+                          : "grid segments " + std::to_string(kMinSegments) + ".." + std::to_string(kMaxSegments)) +
+                     ")");
+  if (o.levels > 30) throw InputError("--levels " + std::to_string(o.levels) + " is too large");
+  // Faces of the first level: 20 * 4^level for icospheres; for grids counted on a mesh
+  // of at most 64 segments and scaled by the square of the resolution ratio (faces grow
+  // like resolution^2), so a huge start is rejected without being generated.
+  double first_faces = 20.0 * std::pow(4.0, start);
+  if (!ico) {
+    const int probe = std::min(start, 64);
+    first_faces = double(generate_mesh(surface, {probe, false, 1}).triangles.size()) * (double(start) / probe) *
+                  (double(start) / probe);
+  }
+  const double finest = first_faces * std::pow(4.0, o.levels - 1);
+  if (finest > kMaxConvergeFaces)
+    throw InputError("--levels " + std::to_string(o.levels) + " from start " + std::to_string(start) +
+                     ": the finest mesh would have ~" + std::to_string(static_cast<long long>(finest)) +
+                     " faces, more than the limit " + std::to_string(static_cast<long long>(kMaxConvergeFaces)));
+  std::vector<int> res;
+  for (int k = 0; k < o.levels; ++k) res.push_back(ico ? start + k : start << k);
+  if (!ico && res.back() > kMaxSegments)
+    throw InputError("--levels: the finest grid would need " + std::to_string(res.back()) + " segments (max " +
+                     std::to_string(kMaxSegments) + ")");
+  return res;
+}
+
+double fitted_order(const std::vector<double>& h, const std::vector<double>& e) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < h.size() && i < e.size(); ++i) {
+    if (!(e[i] > 0) || !(h[i] > 0)) continue;
+    const double x = std::log(h[i]), y = std::log(e[i]);
+    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    ++n;
+  }
+  const double den = n * sxx - sx * sx;
+  if (n < 2 || !(den > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return (n * sxy - sx * sy) / den;
+}
+
+ConvergeResult run_convergence_study(const Surface& surface, const ConvergeOptions& o) {
+  if (!(o.time > 0) || !std::isfinite(o.time)) throw InputError("--time must be positive and finite");
+  if (o.fields.empty()) throw InputError("no field model given");
+  const std::vector<int> res = converge_resolutions(surface, o);
+  ConvergeResult r;
+  r.surface = surface.spec();
+  r.quantity = o.quantity;
+  r.irregular = o.irregular;
+  r.time = o.time;
+  const bool per_model = depends_on_field_model(o.quantity);
+  if (per_model)
+    for (FieldModelKind k : o.fields) r.series.push_back({to_string(k), {}, 0});
+  else
+    r.series.push_back({"curvature", {}, 0});
+  const double weak_exact = o.quantity == ConvergeQuantity::weak ? weak_reference_integral(surface) : 0.0;
+
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    TriangleSoup soup = generate_mesh(surface, {res[k], o.irregular, o.seed});
+    if (o.progress) o.progress(int(k), int(res.size()), soup.triangles.size());
+    const LoadedMesh m = load_soup(std::move(soup), {}, surface.spec());
+    const HalfedgeMesh& mesh = m.mesh;
+    ConvergeLevel L;
+    L.resolution = res[k];
+    L.faces = mesh.num_faces();
+    L.h = mean_face_edge_length(mesh);
+    switch (o.quantity) {
+      case ConvergeQuantity::pointwise: {
+        const Curvature c = compute_curvature(mesh);
+        L.errors.push_back(compare_with_surface(mesh, c, surface).max);
+        break;
+      }
+      case ConvergeQuantity::weak: {
+        AngleDefectAndArea c;
+        compute_angle_defect_and_area(mesh, c);
+        CompensatedSum s;
+        for (Index v = 0; v < mesh.num_vertices(); ++v)
+          if (c.angle_defect[v] != 0) s.add(c.angle_defect[v] * weak_test_function(mesh.position(v)));
+        L.errors.push_back(std::abs(s.value() - weak_exact));
+        break;
+      }
+      default: {
+        CompareOptions co;
+        co.fields = o.fields;
+        co.time = o.time;
+        const CompareResult cr = compare_with_surface(surface, mesh, co);
+        for (const FieldComparison& c : cr.fields) {
+          double e = 0;
+          if (o.quantity == ConvergeQuantity::force) e = c.force_l2;
+          else if (o.quantity == ConvergeQuantity::trajectory) {
+            e = c.distance_at_end;
+            L.max_distances.push_back(c.max_distance);
+          }
+          else e = std::abs(c.holonomy_difference);
+          L.errors.push_back(e);
+        }
+        break;
+      }
+    }
+    r.levels.push_back(std::move(L));
+  }
+
+  std::vector<double> h;
+  for (const ConvergeLevel& L : r.levels) h.push_back(L.h);
+  for (std::size_t s = 0; s < r.series.size(); ++s) {
+    std::vector<double> e;
+    for (const ConvergeLevel& L : r.levels) e.push_back(L.errors[s]);
+    for (std::size_t k = 0; k + 1 < e.size(); ++k) {
+      const double p = (e[k] > 0 && e[k + 1] > 0) ? std::log(e[k] / e[k + 1]) / std::log(h[k] / h[k + 1])
+                                                  : std::numeric_limits<double>::quiet_NaN();
+      r.series[s].observed_orders.push_back(p);
+    }
+    r.series[s].fitted_order = fitted_order(h, e);
+    if (o.quantity == ConvergeQuantity::trajectory) {
+      std::vector<double> m;
+      for (const ConvergeLevel& L : r.levels) m.push_back(L.max_distances[s]);
+      r.series[s].max_distance_fitted_order = fitted_order(h, m);
+    }
+  }
+  return r;
+}
+
+}  // namespace gg

@@ -1,0 +1,97 @@
+// Convergence studies (MODEL.md section 8, issue 7): a refinement sequence of meshes of
+// an analytic surface (icosphere levels for spheres and ellipsoids, each halving h;
+// otherwise the grid resolution doubled per level), one error quantity per level and
+// field model, the observed order between consecutive levels
+// p_k = log(e_k / e_{k+1}) / log(h_k / h_{k+1}) and the least-squares order (slope of
+// log e against log h over all levels).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+#include "geometry/field_model.h"
+
+namespace gg {
+
+class Surface;
+
+enum class ConvergeQuantity {
+  pointwise,   // max_v |K_v - K(closest point)| (geometry/curvature.h), MODEL.md section 3
+  weak,        // |sum_v Theta_v phi(v) - integral K phi dA|, phi = weak_test_function
+  force,       // area-weighted RMS of L|v|B - L|v|K at face centroids (studies/compare.h)
+  trajectory,  // distance mesh walk - smooth path at time T (studies/compare.h)
+  holonomy,    // |spin holonomy mesh - smooth| at time T (studies/compare.h)
+};
+// "pointwise" | "weak" | "force" | "trajectory" | "holonomy"; else UsageError.
+ConvergeQuantity parse_converge_quantity(const std::string& name);
+const char* to_string(ConvergeQuantity quantity);
+// pointwise and weak do not depend on the field model (one series, named "curvature").
+bool depends_on_field_model(ConvergeQuantity quantity);
+
+// The fixed smooth test function of the weak error: phi = exp(x/3) (1 + z/2) + y^2/5.
+// Not a polynomial of degree <= 2 on purpose: icosahedral symmetry makes
+// sum_v Theta_v phi(v) exact (to rounding) on every regular icosphere for those (the only
+// invariant quadratic form of the icosahedral group is |x|^2), so 1 + x/3 + z^2/5 would
+// measure nothing there.
+double weak_test_function(const Vec3& p);
+// Reference integral of K phi dA over the whole surface: composite Gauss-Legendre
+// (16 panels x 20 nodes per parameter direction) of K(p) phi(p) |p_u x p_v| over
+// domain(); spectrally accurate for the smooth closed surfaces (sphere, ellipsoid,
+// torus). On open patches it integrates over the whole parameter patch.
+double weak_reference_integral(const Surface& surface);
+
+// Faces limit of the finest level.
+inline constexpr double kMaxConvergeFaces = 5.5e6;
+
+struct ConvergeOptions {
+  int levels = 4;
+  int start_level = -1;  // -1: default (icosphere level 1, grid resolution 16)
+  bool irregular = false;
+  unsigned long long seed = 1;
+  ConvergeQuantity quantity = ConvergeQuantity::trajectory;
+  std::vector<FieldModelKind> fields{FieldModelKind::face};
+  double time = 5.0;  // T of trajectory / holonomy
+  // Called before each level is computed: (level index, number of levels, faces).
+  std::function<void(int, int, std::size_t)> progress;
+};
+
+struct ConvergeLevel {
+  int resolution = 0;  // icosphere level or grid segments
+  double h = 0;        // mean edge length
+  std::size_t faces = 0;
+  std::vector<double> errors;  // one per series (ConvergeResult::series)
+  // trajectory only: max distance mesh - smooth over [0, T] per series (else empty).
+  std::vector<double> max_distances;
+};
+
+struct ConvergeSeries {
+  std::string name;  // field model, or "curvature"
+  std::vector<double> observed_orders;  // levels - 1 entries (NaN where an error is 0)
+  double fitted_order = 0;              // least-squares slope of log e on log h
+  double max_distance_fitted_order = 0;  // trajectory: same for the max distance over [0, T]
+};
+
+struct ConvergeResult {
+  std::string surface;
+  ConvergeQuantity quantity = ConvergeQuantity::trajectory;
+  bool irregular = false;
+  double time = 0;
+  std::vector<ConvergeLevel> levels;
+  std::vector<ConvergeSeries> series;
+};
+
+// The resolutions of the study; throws InputError if levels < 2, start out of range or
+// the finest mesh would exceed kMaxConvergeFaces (estimated from the first level:
+// faces x 4 per level).
+std::vector<int> converge_resolutions(const Surface& surface, const ConvergeOptions& options);
+
+// Least-squares slope of log e against log h (points with e <= 0 skipped; NaN if fewer
+// than two remain).
+double fitted_order(const std::vector<double>& h, const std::vector<double>& e);
+
+// Runs the study. Throws InputError for bad parameters (levels, T <= 0, ...).
+ConvergeResult run_convergence_study(const Surface& surface, const ConvergeOptions& options);
+
+}  // namespace gg
