@@ -23,3 +23,12 @@ foreach(src ${GG_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The command-line contract of ../shared/CLI.md, checked by the shared script (shapes:
+# names, exit codes, JSON fields). Skipped, saying so, where the clone has no ../shared.
+if(EXISTS ${GG_SHARED_DIR}/tools/check-cli AND EXISTS /usr/bin/python3)
+  add_test(NAME check_cli COMMAND /usr/bin/python3 ${GG_SHARED_DIR}/tools/check-cli $<TARGET_FILE:gyrogauss>)
+  set_tests_properties(check_cli PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "^FAIL|\nFAIL")
+else()
+  message(STATUS "no ../shared/tools/check-cli (or /usr/bin/python3): the CLI contract test is skipped")
+endif()
