@@ -5,16 +5,15 @@
 // rigid-body integration and the classical quadrature.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli/command.h"
 #include "cli/common.h"
+#include "cli/plot.h"
 #include "core/error.h"
 #include "studies/top_study.h"
 
@@ -53,28 +52,10 @@ void write_csv(const std::string& path, const TopStudyResult& r) {
   if (std::fclose(f) != 0) throw InputError(path + ": write error");
 }
 
-// tools/plot_top.py beside the source tree (GG_SOURCE_DIR) or the executable's ../tools.
-std::filesystem::path plot_script() {
-#ifdef GG_SOURCE_DIR
-  const std::filesystem::path p = std::filesystem::path(GG_SOURCE_DIR) / "tools" / "plot_top.py";
-  if (std::filesystem::exists(p)) return p;
-#endif
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  for (auto dir = exe.parent_path(); !ec && !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
-    if (std::filesystem::exists(dir / "tools" / "plot_top.py")) return dir / "tools" / "plot_top.py";
-  throw InputError("--plot: cannot find tools/plot_top.py next to the program's source tree");
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-void make_plot(const std::string& png, const TopStudyResult& r, const std::string& csv_given) {
-  if (!std::filesystem::exists("/usr/bin/python3"))
-    throw InputError("--plot needs /usr/bin/python3 with matplotlib (Debian: apt install python3-matplotlib)");
+// The plot: tools/plot_top.py on the CSV of the three tracks (a temporary one if -o was
+// not given), found and run as for compare and converge (cli/plot.h).
+void make_plot(const std::filesystem::path& script, const std::string& png, const TopStudyResult& r,
+               const std::string& csv_given) {
   std::string csv = csv_given;
   std::filesystem::path tmp;
   if (csv.empty()) {
@@ -82,12 +63,9 @@ void make_plot(const std::string& png, const TopStudyResult& r, const std::strin
     csv = tmp.string();
     write_csv(csv, r);
   }
-  const std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script().string()) + " " + shell_quote(csv) + " " +
-                          shell_quote(png) + " 1>&2";
-  const int status = std::system(cmd.c_str());
+  const int rc = run_python({kPython, script.string(), csv, png});
   if (!tmp.empty()) std::filesystem::remove(tmp);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw InputError("--plot: tools/plot_top.py failed (is python3-matplotlib installed?)");
+  if (rc != 0) throw InputError("--plot: tools/plot_top.py failed (exit " + std::to_string(rc) + ")");
 }
 
 int run_top(const TopArgs& a) {
@@ -97,9 +75,11 @@ int run_top(const TopArgs& a) {
   o.resolution = a.resolution;
   o.field = parse_field_model_kind(a.field);
   o.samples_per_period = a.samples_per_period;
+  // Fail before the computation if the plot cannot be made.
+  const std::filesystem::path script = a.plot.empty() ? std::filesystem::path{} : require_plot_script("plot_top.py");
   const TopStudyResult r = run_top_study(o);
   if (!a.output.empty()) write_csv(a.output, r);
-  if (!a.plot.empty()) make_plot(a.plot, r, a.output);
+  if (!a.plot.empty()) make_plot(script, a.plot, r, a.output);
 
   if (a.json) {
     nlohmann::json mesh = summary_json(r.mesh);
