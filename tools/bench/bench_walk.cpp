@@ -63,9 +63,8 @@ void build_one_ring(World& w) {
 const Vec3 kStart = normalized(Vec3{0.3, -0.5, 0.8});
 const Vec3 kVelocity{0.9, 0.4, 0.1};
 
-void run_walk(benchmark::State& state, double L, Vec3 gravity) {
-  World& w = world();
-  const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, gravity);
+// 1e6 crossings per iteration from the same start; reports crossings per second.
+void time_walk(benchmark::State& state, const WalkSurface& S) {
   const WalkState start = start_state(S, kStart, kVelocity);
   WalkLimits lim;
   lim.max_crossings = 1000000;
@@ -78,22 +77,17 @@ void run_walk(benchmark::State& state, double L, Vec3 gravity) {
   state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
 }
 
+void run_walk(benchmark::State& state, double L, Vec3 gravity) {
+  World& w = world();
+  time_walk(state, WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, gravity));
+}
+
 // The same on a 20480-face icosphere (level 5, whose walk arrays fit in L2): the
 // difference to the big mesh is the cost of cache misses.
 void BM_WalkFaceModelSmallMesh(benchmark::State& state) {
   const HalfedgeMesh mesh = HalfedgeMesh::build(unit_icosphere(5));
   const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
-  const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.7, 1.0}, {});
-  const WalkState start = start_state(S, kStart, kVelocity);
-  WalkLimits lim;
-  lim.max_crossings = 1000000;
-  std::uint64_t total = 0;
-  for (auto _ : state) {
-    const WalkResult r = walk(S, start, lim, WalkOptions{});
-    benchmark::DoNotOptimize(r.final.position);
-    total += r.crossings;
-  }
-  state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
+  time_walk(state, WalkSurface::build(mesh, field, {1.0, 0.7, 1.0}, {}));
 }
 
 void BM_WalkGeodesicL0(benchmark::State& s) { run_walk(s, 0.0, {}); }
