@@ -15,10 +15,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GG_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(GG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(GG_FUZZ "Build the libFuzzer targets of tools/fuzz (clang only; implies the sanitizers)" OFF)
 
-if(GG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+if(GG_SANITIZE OR GG_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GG_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; the fuzzer's main is linked into the targets only.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Eigen through its own config: CGAL's find-module would otherwise hide Eigen3::Eigen.
@@ -35,6 +43,15 @@ if(GG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(GG_FUZZ)
+  add_subdirectory(tools/fuzz)
+endif()
+
+# The walk stress tool (tools/stress): built with the tests; run by hand, not by ctest.
+if(GG_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/stress/CMakeLists.txt)
+  add_subdirectory(tools/stress)
 endif()
 
 if(GG_BUILD_BENCHMARKS)

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/soup.h"
@@ -31,7 +32,17 @@ struct ImportResult {
 // directory, empty file, unknown extension, unparsable content, zero faces, truncated
 // or inconsistent binary data, indices out of range. Coordinates are returned as read
 // (non-finite ones included: validation refuses them with a count).
+// glTF and GLB files are imported in a child process (io/contained.h): if assimp
+// crashes on the file, this throws InputError "the importer crashed on PATH (signal N:
+// NAME)" (without a second "PATH: " prefix).
 ImportResult import_mesh(const std::filesystem::path& path);
+
+// The same from the file's bytes in memory; `extension` names the format ("ply" or
+// ".ply", any case). Runs in this process (nothing contained: callers that want that
+// wrap it in run_contained). Messages are the problem alone, without a file name. A .gltf
+// here can use only embedded (data URI) buffers: references to other files are refused.
+// import_mesh reads the file and calls the same code.
+ImportResult import_mesh_bytes(std::string_view bytes, std::string_view extension);
 
 // The file extensions import_mesh accepts (lower case, with dot).
 const std::vector<std::string>& supported_extensions();

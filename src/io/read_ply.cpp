@@ -10,6 +10,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -134,6 +135,16 @@ class DataCursor {
 };
 
 bool is_integer_type(Type t) { return t != Type::Float32 && t != Type::Float64; }
+
+// An index value read as a double, for a message: the integer when it is one (within
+// the range of long long), else the number as read ("2.5", "nan", "1e+300"). A plain
+// (long long) cast of NaN or 1e300 is undefined behaviour (UBSan, fuzz_ply).
+std::string index_text(double v) {
+  if (v == std::floor(v) && std::abs(v) < 9.2e18) return std::to_string(static_cast<long long>(v));
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
 
 }  // namespace
 
@@ -269,7 +280,7 @@ void read_ply(std::string_view data, ImportResult& out) {
           if (!cursor.scalar(prop.type, v)) throw truncated();
           const bool restart = is_strip && v == -1;
           if (!restart && (!(v >= 0) || v != std::floor(v) || v >= double(vertex_count)))
-            throw InputError(e.name + " " + std::to_string(item) + ": vertex index " + std::to_string((long long)v) +
+            throw InputError(e.name + " " + std::to_string(item) + ": vertex index " + index_text(v) +
                              " out of range (the file has " + std::to_string(vertex_count) + " vertices)");
           polygon.push_back(restart ? kInvalidIndex : Index(v));
         }

@@ -20,9 +20,10 @@ void read_obj(std::string_view data, ImportResult& out);
 void read_off(std::string_view data, ImportResult& out);
 void read_ply(std::string_view data, ImportResult& out);
 void read_stl(std::string_view data, ImportResult& out);
-// glTF 2 (.gltf with its buffers beside it, .glb) through assimp; needs the path for
-// external buffers.
-void read_gltf_assimp(const std::filesystem::path& path, ImportResult& out);
+// glTF 2 (.gltf, or .glb when `binary`) through assimp, from memory. A .gltf's external
+// buffers are read relative to `dir`; with dir null (bytes not from a file) they are
+// refused.
+void read_gltf_assimp(std::string_view data, bool binary, const std::filesystem::path* dir, ImportResult& out);
 
 // A line-by-line cursor over text, counting lines (1-based) for messages.
 class LineReader {

@@ -39,6 +39,9 @@ EdgeTable EdgeTable::build(const TriangleSoup& soup) {
   for (std::size_t v = 0; v < nv; ++v) {
     std::uint64_t* first = bucket.data() + start[v];
     std::uint64_t* last = bucket.data() + start[v + 1];
+    // (Empty buckets skipped: `first + 1` would point past the end, or offset a null
+    // data() when there are no faces at all; UBSan, fuzz_ply.)
+    if (first == last) continue;
     // Buckets hold about six entries: insertion sort.
     for (std::uint64_t* i = first + 1; i < last; ++i) {
       const std::uint64_t x = *i;

@@ -40,8 +40,10 @@ void flip(Triangle& t) { std::swap(t[1], t[2]); }
 //   separate, earlier step of the load pipeline; CGAL's repair_polygon_soup is not used
 //   because it merges points with equal coordinates, which would undo on purpose the
 //   splits below and change a soup the caller welded (or chose not to weld) differently.
-// - Faces with a repeated vertex, exactly zero-area faces (the same exact predicate as
-//   validate()) and duplicate faces (same vertex set as an earlier face; the earliest is
+// - Faces with a repeated vertex, zero-area faces (is_zero_area, the criterion of
+//   validate(): exactly collinear, or an area that underflows; the underflow part was
+//   missing here until the PLY fuzzer found a face of area ~1e-160 that validate()
+//   refused and repair() kept) and duplicate faces (same vertex set as an earlier face; the earliest is
 //   kept) are removed, by our own linear passes, so that the counts are exact.
 // - Non-manifold edges and vertices are split and the faces oriented consistently by
 //   CGAL::Polygon_mesh_processing::orient_polygon_soup (CGAL 5.5: walks the dual graph
@@ -81,7 +83,7 @@ RepairReport repair(TriangleSoup& soup) {
   for (const Triangle& t : soup.triangles) {
     if (has_repeated_vertex(t)) {
       ++repeated;
-    } else if (is_exactly_collinear(soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]])) {
+    } else if (is_zero_area(soup.positions[t[0]], soup.positions[t[1]], soup.positions[t[2]])) {
       ++zero_area;
     } else {
       kept.push_back(t);

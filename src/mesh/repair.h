@@ -10,8 +10,8 @@
 //     job, done before validation (CGAL's repair_polygon_soup is not used: it merges
 //     equal points). Vertices are only added (copies at the same position, for splits)
 //     and removed (unreferenced, renumbered in order).
-//   - Zero-area means exactly collinear corners (validate.h); of faces with one vertex
-//     set the first in file order is kept.
+//   - Zero-area means is_zero_area (validate.h: collinear, or an area that underflows);
+//     of faces with one vertex set the first in file order is kept.
 //   - Splitting and consistent orientation: CGAL orient_polygon_soup. Then each
 //     component takes the outward orientation if closed, else the orientation agreeing
 //     with most of its input faces.

@@ -143,6 +143,16 @@ bool is_exactly_collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
                          Kernel::Point_3(c.x, c.y, c.z));
 }
 
+bool is_zero_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // The doubled area from each of the three corners: rounding makes them differ, and a
+  // face must not change its verdict when it is rotated or flipped (repair does both;
+  // fuzz_ply found a needle 1 wide at 1e31 whose area is 0 from one corner only). Any
+  // zero is zero: some computation on the face would divide by it. The cheap tests
+  // first; the exact predicate decides the rest.
+  return norm2(cross(b - a, c - a)) == 0.0 || norm2(cross(c - b, a - b)) == 0.0 ||
+         norm2(cross(a - c, b - c)) == 0.0 || is_exactly_collinear(a, b, c);
+}
+
 SoupComponents soup_components(const TriangleSoup& soup) {
   return components_of(soup, EdgeTable::build(soup));
 }
@@ -251,8 +261,7 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
       if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) continue;
       const Vec3 &a = soup.positions[t[0]], &b = soup.positions[t[1]], &c = soup.positions[t[2]];
       if (!is_finite(a) || !is_finite(b) || !is_finite(c)) continue;
-      const bool underflows = norm2(cross(b - a, c - a)) == 0.0;
-      if ((underflows || is_exactly_collinear(a, b, c)) && count++ == 0) first = f;
+      if (is_zero_area(a, b, c) && count++ == 0) first = f;
     }
     if (count) out.push_back(make_finding(Defect::ZeroAreaFace, count, face_name(Index(first))));
   }

@@ -23,9 +23,9 @@
 //                        collinear (coincident positions included), decided by the exact
 //                        predicate CGAL::collinear (Epick: filtered, exact), so no
 //                        tolerance is involved; and faces whose squared doubled area
-//                        |(b-a) x (c-a)|^2 underflows to 0 in double precision (area below
-//                        about 1e-154), whose area every computation would find to be 0. Faces with a non-finite corner are
-//                        skipped.
+//                        |(b-a) x (c-a)|^2 is 0 in double precision from any corner
+//                        (underflow: area below about 1e-154; or cancellation); see
+//                        is_zero_area. Faces with a non-finite corner are skipped.
 //   DuplicateFace        faces with the same vertex set as an earlier face (any order or
 //                        orientation); the earliest of each set is not counted.
 //   UnreferencedVertex   vertices used by no face. A warning (fatal = false).
@@ -102,6 +102,13 @@ const char* defect_key(Defect d);
 // Exact test (CGAL's filtered exact predicate): are the three points collinear
 // (coincident points included)? The zero-area criterion of validate() and repair().
 bool is_exactly_collinear(const Vec3& a, const Vec3& b, const Vec3& c);
+
+// The ZeroAreaFace criterion, shared by validate() and repair() (which must remove
+// exactly the faces validate() counts): exactly collinear corners, or a squared doubled
+// area |(b-a) x (c-a)|^2 that is 0 in double precision when computed from any of the
+// three corners (underflow, or cancellation on a needle far from the origin), so that
+// the verdict does not depend on the order of the corners. Corners must be finite.
+bool is_zero_area(const Vec3& a, const Vec3& b, const Vec3& c);
 
 // Connected components of the faces of a soup (joined across edges with two or more
 // faces), with the closed-and-oriented test and signed volume used by validate() and
