@@ -23,6 +23,10 @@ foreach(src ${GG_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# Runs the program too (a crashing importer through `gyrogauss info`), without "cli" in its name.
+if(TARGET test_import_contained)
+  add_dependencies(test_import_contained gyrogauss)
+endif()
 
 # The command-line contract of ../shared/CLI.md, checked by the shared script (shapes:
 # names, exit codes, JSON fields). Skipped, saying so, where the clone has no ../shared.
@@ -31,4 +35,16 @@ if(EXISTS ${GG_SHARED_DIR}/tools/check-cli AND EXISTS /usr/bin/python3)
   set_tests_properties(check_cli PROPERTIES TIMEOUT 600 FAIL_REGULAR_EXPRESSION "^FAIL|\nFAIL")
 else()
   message(STATUS "no ../shared/tools/check-cli (or /usr/bin/python3): the CLI contract test is skipped")
+endif()
+
+# The bad-input corpus (tests/corpus): inputs generated into the build directory, each run
+# through the program; fails on a signal, a hang, a wrong exit code, a message that does
+# not name the problem, or a sanitizer report.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME bad_input_corpus
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run_corpus.py
+                   --binary $<TARGET_FILE:gyrogauss> --out ${CMAKE_CURRENT_BINARY_DIR}/bad_input_corpus)
+  set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 1800 FAIL_REGULAR_EXPRESSION "^FAIL|\nFAIL")
+else()
+  message(STATUS "no /usr/bin/python3: the bad-input corpus test is skipped")
 endif()

@@ -122,6 +122,8 @@ int run_compare(const CompareArgs& a) {
   if (a.flux_levels < 0 || a.flux_levels > 6) throw InputError("--flux-levels must be in 0..6");
 
   std::filesystem::path script;
+  check_output_path(a.output, "-o");
+  check_output_path(a.plot, "--plot");
   if (!a.plot.empty()) script = require_plot_tools();
 
   GenerateOptions g;
@@ -185,7 +187,7 @@ void add_compare(CLI::App& app, Runner& run) {
   sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
   sub->add_option("--resolution", args->resolution, "as for generate")->required();
   sub->add_flag("--irregular", args->irregular, "jittered mesh (as for generate)");
-  sub->add_option("--seed", args->seed, "seed of the jitter and of --samples random (default 1)");
+  add_seed_option(sub, args->seed, "seed of the jitter and of --samples random (default 1)");
   sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
   sub->add_option("--mass", args->mass, "disk mass m (default 1)");
   sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");

@@ -32,6 +32,7 @@ struct ConvergeArgs {
   bool irregular = false, json = false;
   unsigned long long seed = 1;
   double time = 5;
+  bool start_level_given = false;
 };
 
 
@@ -60,6 +61,10 @@ int run_converge(const ConvergeArgs& a) {
   o.quantity = parse_converge_quantity(a.quantity);
   o.fields = parse_field_model_kinds(a.field);
   o.levels = a.levels;
+  // The library reads a negative start_level as "the default"; a negative value given on
+  // the command line is a mistake, not a request for the default.
+  if (a.start_level_given && a.start_level < 0)
+    throw InputError("--start-level " + std::to_string(a.start_level) + " out of range (must be >= 0)");
   o.start_level = a.start_level;
   o.irregular = a.irregular;
   o.seed = a.seed;
@@ -67,6 +72,8 @@ int run_converge(const ConvergeArgs& a) {
   if (!(a.time > 0) || !std::isfinite(a.time)) throw InputError("--time must be positive and finite");
   converge_resolutions(*surface, o);  // level checks before any work
   std::filesystem::path script;
+  check_output_path(a.output, "-o");
+  check_output_path(a.plot, "--plot");
   if (!a.plot.empty()) script = require_plot_tools();
   if (isatty(STDERR_FILENO))
     o.progress = [](int k, int n, std::size_t faces) {
@@ -155,18 +162,21 @@ void add_converge(CLI::App& app, Runner& run) {
       "level, observed order between levels and least-squares fitted order.");
   sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
   sub->add_option("--levels", args->levels, "number of refinement levels K (>= 2)")->required();
-  sub->add_option("--start-level", args->start_level,
+  auto* start_level = sub->add_option("--start-level", args->start_level,
                   "first resolution: icosphere level for spheres/ellipsoids (default 2), else grid segments "
                   "(default 16); each level halves h");
   sub->add_flag("--irregular", args->irregular, "jittered meshes (as for generate)");
-  sub->add_option("--seed", args->seed, "seed of the jitter (default 1)");
+  add_seed_option(sub, args->seed, "seed of the jitter (default 1)");
   sub->add_option("--quantity", args->quantity, "pointwise, weak, force, trajectory (default) or holonomy");
   sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
   sub->add_option("--time", args->time, "T of trajectory and holonomy (default 5)");
   sub->add_option("-o,--output", args->output, "table as CSV");
   sub->add_option("--plot", args->plot, "log-log PNG of error against h");
   sub->add_flag("--json", args->json, "one JSON object on stdout");
-  sub->callback([args, &run] { run = [args] { return run_converge(*args); }; });
+  sub->callback([args, start_level, &run] {
+    args->start_level_given = start_level->count() > 0;
+    run = [args] { return run_converge(*args); };
+  });
 }
 
 }  // namespace

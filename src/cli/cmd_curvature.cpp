@@ -96,6 +96,7 @@ int run_curvature(const CurvatureArgs& args) {
   std::unique_ptr<Surface> reference;
   if (!args.reference.empty()) reference = parse_surface(args.reference);
   const OutputKind out_kind = output_kind(args.output);
+  check_output_path(args.output, "-o");  // before reading a mesh that may be large
 
   const LoadedMesh m = load_mesh_args(args.mesh);
   const HalfedgeMesh& mesh = m.mesh;

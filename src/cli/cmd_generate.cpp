@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/common.h"
 #include "io/export.h"
 #include "surfaces/surface.h"
 
@@ -25,6 +26,7 @@ int run_generate(const GenerateArgs& args) {
   options.resolution = args.resolution;
   options.irregular = args.irregular;
   options.seed = args.seed;
+  check_output_path(args.output, "-o");  // before generating a mesh that may be large
   const TriangleSoup soup = generate_mesh(*surface, options);
   write_mesh(args.output, soup);
   std::cerr << surface->spec() << " resolution " << args.resolution
@@ -54,15 +56,7 @@ void add_generate(CLI::App& app, Runner& run) {
                 "jitter every vertex along the surface (seeded, reproducible; boundary vertices "
                 "only along the boundary; no flipped faces, no angle below 15 degrees unless the "
                 "regular mesh has one)");
-  auto* seed = sub->add_option("--seed", args->seed, "seed of the --irregular jitter (default 1)")
-                   ->check(CLI::Validator(
-                       [](std::string& text) {
-                         const bool digits =
-                             !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-                         return digits ? std::string()
-                                       : "--seed must be a non-negative integer, got '" + text + "'";
-                       },
-                       "", "non-negative integer"));
+  auto* seed = add_seed_option(sub, args->seed, "seed of the --irregular jitter (default 1)");
   sub->add_option("-o,--output", args->output, "output mesh: .obj, .ply or .vtk")->required();
   sub->callback([args, seed, &run] {
     if (seed->count() > 0 && !args->irregular)

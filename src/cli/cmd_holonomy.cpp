@@ -25,13 +25,31 @@ namespace {
 
 struct HolonomyArgs {
   MeshArgs mesh;
-  long long vertex = -1;
+  std::string vertex;  // parsed by parse_vertex: CLI11 would saturate 10^20 to 2^63 - 1
   std::string loop_path;
   bool json = false;
 };
 
 // A loop file: whitespace-separated face indices, each adjacent to the next and the
 // last to the first (a final repeat of the first face is accepted and dropped).
+// A token of the file for a message: at most 40 characters, bytes outside printable
+// ASCII as \xHH (a binary file must not put raw bytes on the terminal).
+std::string printable(const std::string& token) {
+  std::string s;
+  for (std::size_t i = 0; i < token.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      s += char(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
+    }
+  }
+  if (token.size() > 40) s += "...";
+  return s;
+}
+
 std::vector<Index> read_loop_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such loop file");
@@ -47,10 +65,10 @@ std::vector<Index> read_loop_file(const std::string& path) {
     const char* end = token.data() + token.size();
     const auto [ptr, err] = std::from_chars(token.data(), end, value);
     if (err == std::errc::result_out_of_range)
-      throw InputError(path + ": face index '" + token + "' at position " + std::to_string(position) +
+      throw InputError(path + ": face index '" + printable(token) + "' at position " + std::to_string(position) +
                        " is out of range");
     if (err != std::errc() || ptr != end)
-      throw InputError(path + ": '" + token + "' at position " + std::to_string(position) +
+      throw InputError(path + ": '" + printable(token) + "' at position " + std::to_string(position) +
                        " is not a face index (expected a non-negative integer)");
     faces.push_back(value);
   }
@@ -60,6 +78,17 @@ std::vector<Index> read_loop_file(const std::string& path) {
   if (faces.size() < 3)
     throw InputError(path + ": a loop needs at least 3 faces, the file lists " + std::to_string(faces.size()));
   return faces;
+}
+
+// --vertex I: a whole decimal integer (else a usage error, before the mesh is read); -1
+// stands for one too large for long long, refused as out of range like any negative one.
+long long parse_vertex(const std::string& text) {
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, err] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ptr != end || (err != std::errc() && err != std::errc::result_out_of_range))
+    throw UsageError("--vertex expects a vertex index (an integer), got '" + printable(text) + "'");
+  return err == std::errc::result_out_of_range ? -1 : v;
 }
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -88,16 +117,17 @@ void add_holonomy(CLI::App& app, Runner& run) {
       // Read the loop before the mesh: a bad loop file is reported without waiting.
       std::vector<Index> loop;
       if (!by_vertex) loop = read_loop_file(args->loop_path);
+      const long long vertex = by_vertex ? parse_vertex(args->vertex) : -1;
       const LoadedMesh m = load_mesh_args(args->mesh);
       const HalfedgeMesh& mesh = m.mesh;
-      if (by_vertex && (args->vertex < 0 || args->vertex >= (long long)mesh.num_vertices()))
-        throw InputError("--vertex " + std::to_string(args->vertex) + " is out of range (the mesh has " +
+      if (by_vertex && (vertex < 0 || vertex >= (long long)mesh.num_vertices()))
+        throw InputError("--vertex " + args->vertex + " is out of range (the mesh has " +
                          std::to_string(mesh.num_vertices()) + " vertices)");
       const FaceFrames frames = FaceFrames::build(mesh);
       const FaceTransport transport = FaceTransport::build(mesh, frames);
       LoopHolonomy h;
       try {
-        h = by_vertex ? vertex_ring_holonomy(mesh, frames, transport, Index(args->vertex))
+        h = by_vertex ? vertex_ring_holonomy(mesh, frames, transport, Index(vertex))
                       : loop_holonomy(mesh, frames, transport, loop);
       } catch (const InputError& e) {
         throw InputError((by_vertex ? std::string("--vertex: ") : args->loop_path + ": ") + e.what());
@@ -112,13 +142,13 @@ void add_holonomy(CLI::App& app, Runner& run) {
             {"enclosed_vertices", h.enclosed_vertices.size()},
             {"faces", h.faces},
         };
-        if (by_vertex) j["vertex"] = args->vertex;
+        if (by_vertex) j["vertex"] = vertex;
         if (!h.encloses_disk) j["region_note"] = h.region_note;
         print_json(j);
       } else {
         char buf[160];
         if (by_vertex)
-          std::cout << "one-ring of vertex " << args->vertex << " (" << h.faces.size() << " faces)\n";
+          std::cout << "one-ring of vertex " << vertex << " (" << h.faces.size() << " faces)\n";
         else
           std::cout << "loop of " << h.faces.size() << " faces from " << args->loop_path << "\n";
         std::snprintf(buf, sizeof buf, "  holonomy               %.15g rad (mod 2 pi, in (-pi, pi])\n", h.holonomy);

@@ -140,6 +140,8 @@ int run_simulate(const SimulateArgs& a) {
     throw InputError("--time / --sample-dt asks for " + short_number(*a.time / *a.sample_dt) +
                      " samples, more than 1e8; choose a larger --sample-dt");
 
+  check_output_path(a.output, "-o");  // before reading the mesh and walking
+
   const LoadedMesh m = load_mesh_args(a.mesh);
   const MeshInfo info = mesh_info(m.mesh);
   const FieldModel field = FieldModel::build(m.mesh, kind);
@@ -147,10 +149,17 @@ int run_simulate(const SimulateArgs& a) {
   const WalkSurface surface = WalkSurface::build(m.mesh, field, disk, gravity);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
   const MeshPoint near = closest_point_on_mesh(surface.frames(), position);
+  // The rule (README "The walk"): refuse a start whose distance to its closest point on
+  // the mesh exceeds 10 bounding-box diagonals, naming the distance and the limit. Not a
+  // tighter bound (such as 10% of the diagonal): CLI.md takes "any point near the mesh",
+  // and callers pass points on the analytic surface or its bounding sphere, which can lie
+  // a fair part of a diagonal off a coarse mesh. The vectors are finite here.
   if (near.distance > kMaxStartDistanceInDiagonals * diagonal)
-    throw InputError("--position is " + std::to_string(near.distance) + " from the mesh, more than " +
-                     std::to_string(kMaxStartDistanceInDiagonals) + " bounding-box diagonals (" +
-                     std::to_string(diagonal) + ")");
+    throw InputError("--position " + a.position + " is " + short_number(near.distance) +
+                     " from its closest point on the mesh, more than " +
+                     short_number(kMaxStartDistanceInDiagonals) + " bounding-box diagonals (" +
+                     short_number(kMaxStartDistanceInDiagonals) + " x " + short_number(diagonal) + " = " +
+                     short_number(kMaxStartDistanceInDiagonals * diagonal) + ")");
   const WalkState start = start_state(surface, position, velocity);
 
   // A run of --time T crosses about T * speed / (mean edge) faces; refuse one that would

@@ -16,6 +16,7 @@
 #include "cli/plot.h"
 #include "core/error.h"
 #include "studies/top_study.h"
+#include "surfaces/surface.h"
 
 namespace gg::cli {
 namespace {
@@ -75,7 +76,13 @@ int run_top(const TopArgs& a) {
   o.resolution = a.resolution;
   o.field = parse_field_model_kind(a.field);
   o.samples_per_period = a.samples_per_period;
-  // Fail before the computation if the plot cannot be made.
+  // Fail before the computation if the mesh level is impossible (a usage error, as for
+  // generate) or an output cannot be written or the plot cannot be made.
+  if (a.resolution < 0 || a.resolution > kMaxIcosphereLevel)
+    throw UsageError("--resolution " + std::to_string(a.resolution) + ": icosphere level out of range 0.." +
+                     std::to_string(kMaxIcosphereLevel));
+  check_output_path(a.output, "-o");
+  check_output_path(a.plot, "--plot");
   const std::filesystem::path script = a.plot.empty() ? std::filesystem::path{} : require_plot_script("plot_top.py");
   const TopStudyResult r = run_top_study(o);
   if (!a.output.empty()) write_csv(a.output, r);

@@ -1,6 +1,10 @@
 #include "cli/common.h"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -15,7 +19,15 @@ void add_mesh_args(CLI::App* sub, MeshArgs& args) {
                 "non-manifold edges and vertices, orient consistently and outward) instead of refusing it");
   sub->add_option("--weld-tolerance", args.weld_tolerance,
                   "Merge vertices closer than EPS (default 0: only bit-identical positions)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // Not CLI::NonNegativeNumber: its message prints the range up to 1.8e308 in full.
+            char* end = nullptr;
+            const double x = std::strtod(text.c_str(), &end);
+            const bool ok = !text.empty() && end == text.c_str() + text.size() && std::isfinite(x) && x >= 0;
+            return ok ? std::string() : "--weld-tolerance must be a finite number >= 0, got '" + text + "'";
+          },
+          "", "EPS >= 0"));
 }
 
 LoadedMesh load_mesh_args(const MeshArgs& args) {
@@ -28,28 +40,64 @@ LoadedMesh load_mesh_args(const MeshArgs& args) {
   return m;
 }
 
+// Exactly three comma-separated parts, each one whole number (surrounding blanks allowed):
+// "1,2", "1,2,3,4", "1,,3" and "1,2,3," (an empty fourth part) are all refused, as is
+// anything std::stod does not read entirely ("1x") and NaN or infinity.
 Vec3 parse_vec3(const std::string& text, const std::string& option) {
+  const auto malformed = [&] {
+    return UsageError(option + " expects X,Y,Z (three numbers), got '" + text + "'");
+  };
   Vec3 v;
-  std::istringstream in(text);
-  std::string part;
-  int k = 0;
-  while (std::getline(in, part, ',')) {
-    if (k == 3) throw UsageError(option + " expects X,Y,Z (three numbers), got '" + text + "'");
+  std::size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t comma = text.find(',', start);
+    if ((k < 2) != (comma != std::string::npos)) throw malformed();
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     std::size_t used = 0;
     double x = 0;
     try {
       x = std::stod(part, &used);
+    } catch (const std::out_of_range&) {
+      throw UsageError(option + " has a component outside the range of double precision in '" + text + "'");
     } catch (const std::exception&) {
       used = 0;
     }
+    if (used == 0) throw malformed();
     while (used < part.size() && std::isspace(static_cast<unsigned char>(part[used]))) ++used;
-    if (part.empty() || used != part.size())
-      throw UsageError(option + " expects X,Y,Z (three numbers), got '" + text + "'");
+    if (used != part.size()) throw malformed();
     if (!std::isfinite(x)) throw UsageError(option + " has a non-finite component in '" + text + "'");
-    v[k++] = x;
+    v[k] = x;
+    start = comma + 1;
   }
-  if (k != 3) throw UsageError(option + " expects X,Y,Z (three numbers), got '" + text + "'");
   return v;
+}
+
+CLI::Option* add_seed_option(CLI::App* sub, unsigned long long& seed, const std::string& help) {
+  // CLI11 would read "-1" into an unsigned integer as 2^64 - 1: digits only.
+  return sub->add_option("--seed", seed, help)
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            const bool digits = !text.empty() && text.size() <= 19 &&
+                                text.find_first_not_of("0123456789") == std::string::npos;
+            return digits ? std::string()
+                          : "--seed must be a non-negative integer below 10^19, got '" + text + "'";
+          },
+          "", "non-negative integer"));
+}
+
+void check_output_path(const std::string& path, const std::string& option) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": is a directory, not a file");
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::exists(dir, ec))
+    throw InputError(option + " " + path + ": cannot write: the directory " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw InputError(option + " " + path + ": cannot write: " + dir.string() + " is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError(option + " " + path + ": cannot write: the directory " + dir.string() + " is not writable");
 }
 
 nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }

@@ -26,6 +26,15 @@ LoadedMesh load_mesh_args(const MeshArgs& args);
 // "X,Y,Z" -> Vec3; throws UsageError naming the option on anything else (NaN included).
 Vec3 parse_vec3(const std::string& text, const std::string& option);
 
+// --seed S: a non-negative integer (digits only, below 10^19; "-1" is refused rather than
+// wrapped to 2^64 - 1 as CLI11 would).
+CLI::Option* add_seed_option(CLI::App* sub, unsigned long long& seed, const std::string& help);
+
+// An output file the command will write at the end: fail before the work (exit 1) if it
+// cannot be created there: its directory does not exist or is not writable, or the path
+// is a directory. Empty path: nothing to check. Does not create the file.
+void check_output_path(const std::string& path, const std::string& option);
+
 nlohmann::json to_json(const Vec3& v);
 
 // One JSON object on stdout, nothing else (CLI.md).

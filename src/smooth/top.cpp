@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -23,6 +24,14 @@
 namespace gg {
 namespace {
 
+// A number for a message: %.6g, so that 1e-9 does not read "0.000000" (std::to_string).
+std::string message_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+
 namespace odeint = boost::numeric::odeint;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -31,7 +40,7 @@ double theta_of_u(double u) { return std::atan2(std::sqrt((1.0 - u) * (1.0 + u))
 
 void require_finite_positive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0)
-    throw InputError(std::string("top: ") + name + " must be a finite positive number, got " + std::to_string(value));
+    throw InputError(std::string("top: ") + name + " must be a finite positive number, got " + message_number(value));
 }
 
 // The Goldstein constants of a top (a, b, beta) and the initial A = alpha - beta u0,
@@ -131,12 +140,12 @@ void LagrangeTop::validate() const {
   require_finite_positive(mass, "mass");
   require_finite_positive(length, "length (pivot to centre of mass)");
   if (!std::isfinite(gravity) || gravity < 0.0)
-    throw InputError("top: gravity must be finite and >= 0, got " + std::to_string(gravity));
+    throw InputError("top: gravity must be finite and >= 0, got " + message_number(gravity));
   for (auto [v, n] : {std::pair{omega3, "omega3"}, {phi0, "phi0"}, {phidot0, "phidot0"}, {thetadot0, "thetadot0"}})
     if (!std::isfinite(v)) throw InputError(std::string("top: ") + n + " must be finite");
   if (!std::isfinite(theta0) || theta0 <= 0.0 || theta0 >= std::numbers::pi)
     throw InputError("top: theta0 must lie strictly between 0 and pi (the axis not vertical), got " +
-                     std::to_string(theta0));
+                     message_number(theta0));
   // theta reaches 0 (pi) iff f(1) = -(b - a)^2 (f(-1) = -(b + a)^2) vanishes: there the
   // Euler angles are singular and the nutation bounds degenerate.
   const GoldsteinConstants c = goldstein(*this);

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -137,6 +138,9 @@ double exact_face_flux(const Surface& surface, const Vec3& p0, const Vec3& p1, c
   return sum * 0.5 * inv_n * inv_n;
 }
 
+// Longest path compare_with_surface accepts, in bounding-box diagonals of the mesh.
+constexpr double kMaxPathInDiagonals = 1e5;
+
 CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& mesh, const CompareOptions& o) {
   if (!(o.mass > 0) || !std::isfinite(o.mass)) throw InputError("--mass must be positive and finite");
   if (!std::isfinite(o.spin_momentum)) throw InputError("--spin-momentum must be finite");
@@ -185,6 +189,28 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   r.start_position = x0;
   r.start_velocity = v0;
   const double speed = norm(v0);
+  // Refuse runs nobody means (exit 1, before any integration): a path longer than
+  // kMaxPathInDiagonals bounding-box diagonals of the mesh. The smooth integrator takes
+  // about 100 steps per unit of path on a unit sphere (7e5 steps/s on one core), so the
+  // limit is about a minute of it; --time 1e300 would otherwise never end.
+  {
+    Vec3 lo = mesh.position(0), hi = lo;
+    for (Index v = 1; v < mesh.num_vertices(); ++v) {
+      const Vec3& p = mesh.position(v);
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    const double diagonal = norm(hi - lo);
+    const double path = o.time * speed;
+    if (!(path <= kMaxPathInDiagonals * diagonal)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "--time %.6g at speed %.6g is a path of %.3g bounding-box diagonals (%.3g), more than %.0e; "
+                    "choose a shorter --time",
+                    o.time, speed, path / diagonal, diagonal, kMaxPathInDiagonals);
+      throw InputError(buf);
+    }
+  }
   const double force_scale = std::abs(o.spin_momentum) * speed;
 
   // Sample points (one per face) and exact curvature there; exact flux per face.

@@ -2,6 +2,8 @@
 #include "studies/top_study.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 
@@ -13,6 +15,28 @@
 
 namespace gg {
 namespace {
+
+// Most samples per track run_top_study accepts.
+constexpr double kMaxTopSamples = 1e6;
+
+// A number for a message: %.6g, so that 1e-9 does not read "0.000000" (std::to_string).
+std::string message_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// A lower bound for a message: the shortest of %.6g .. %.17g that is not below x, so that
+// giving the printed value passes the check it names.
+std::string message_bound(double x) {
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) >= x) break;
+  }
+  return buf;
+}
+
 
 // Collects theta, phi of the disk centre at the walk's regular samples (start and every
 // multiple of sample_dt; crossing samples are left out so the spacing stays uniform).
@@ -56,15 +80,24 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
   o.top.validate();
   if (!std::isfinite(o.time) || o.time <= 0.0) throw InputError("top: --time must be positive and finite");
   if (!std::isfinite(o.samples_per_period) || o.samples_per_period < 8.0)
-    throw InputError("top: need at least 8 samples per nutation period");
+    throw InputError("top: --samples-per-period must be a finite number >= 8 (at least 8 samples per nutation "
+                     "period), got " + message_number(o.samples_per_period));
   TopStudyResult r;
   r.quadrature = top_quadrature(o.top);  // throws for a steady precession
   const double T = r.quadrature.summary.nutation_period;
   r.sample_dt = T / o.samples_per_period;
+  // The three tracks keep every sample (about 150 bytes each): refuse more than
+  // kMaxTopSamples (about 150 MB, seconds of work), which --time 1e300 or
+  // --samples-per-period 1e12 would otherwise turn into an endless run.
+  if (!(o.time / r.sample_dt <= kMaxTopSamples))
+    throw InputError("top: --time " + message_number(o.time) + " at " + message_number(o.samples_per_period) +
+                     " samples per nutation period (period " + message_number(T) + ") asks for " +
+                     message_number(o.time / r.sample_dt) + " samples, more than 1e6; choose a shorter --time or "
+                     "fewer --samples-per-period");
   // Two theta maxima (a period and a precession) need two nutation periods of time.
   if (o.time < 2.0 * T)
-    throw InputError("top: --time " + std::to_string(o.time) + " is shorter than two nutation periods (period " +
-                     std::to_string(T) + " from the quadrature); give --time >= " + std::to_string(2.0 * T));
+    throw InputError("top: --time " + message_number(o.time) + " is shorter than two nutation periods (period " +
+                     message_number(T) + " from the quadrature); give --time >= " + message_bound(2.0 * T));
 
   // Rigid body and the quadrature's own theta(t), phi(t).
   const TopEulerResult rigid = integrate_top_euler(o.top, o.time, {1e-13, r.sample_dt});
