@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The sanitizer stage: AddressSanitizer + UndefinedBehaviorSanitizer (gcc,
+# -fno-sanitize-recover=undefined: any UB report fails) on the program and the tests.
+#   tools/run-sanitized.sh [BUILD_DIR] [ci|all]
+# ci (what tools/run-tests.sh runs): the bad-input corpus through the sanitized program,
+#   and the test binaries listed in CI_TESTS below (the input paths, the walk, the CLI
+#   contract); the rest of the suite is numerics that the Release run covers and that
+#   run 3-10x slower here (see README "Bad input").
+# all: every test binary of the suite, then the corpus.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-asan}
+stage=${2:-ci}
+jobs=$(nproc 2>/dev/null || echo 2)
+CI_TESTS=(test_import test_import_contained test_fuzz_regressions test_validate test_weld
+          test_repair test_halfedge_mesh test_walk test_walk_stress test_cli_info
+          test_cli_simulate test_holonomy_cli)
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGG_SANITIZE=ON -DGG_BUILD_BENCHMARKS=OFF >/dev/null
+if [[ $stage == all ]]; then
+  cmake --build "$build" -j"$jobs"
+  mapfile -t tests < <(cd "$build/tests" && ls test_* | grep -v '\.' || true)
+else
+  tests=()
+  for t in "${CI_TESTS[@]}"; do [[ -f tests/$t.cpp ]] && tests+=("$t"); done
+  cmake --build "$build" -j"$jobs" --target gyrogauss "${tests[@]}"
+fi
+
+failed=()
+start=$(date +%s)
+for t in "${tests[@]}"; do
+  exe="$build/tests/$t"
+  [[ -x $exe ]] || { echo "sanitize: $t not built"; failed+=("$t"); continue; }
+  t0=$(date +%s)
+  if "$exe" --gtest_brief=1 >"$build/$t.log" 2>&1; then
+    echo "sanitize: $t ok ($(( $(date +%s) - t0 )) s)"
+  else
+    echo "sanitize: $t FAILED (log: $build/$t.log)"; tail -40 "$build/$t.log"; failed+=("$t")
+  fi
+done
+t0=$(date +%s)
+if /usr/bin/python3 tests/corpus/run_corpus.py --binary "$build/src/gyrogauss" --out "$build/corpus" >"$build/corpus.log" 2>&1; then
+  echo "sanitize: bad-input corpus ok ($(( $(date +%s) - t0 )) s)"
+else
+  echo "sanitize: bad-input corpus FAILED (log: $build/corpus.log)"; tail -40 "$build/corpus.log"; failed+=(corpus)
+fi
+echo "sanitize: ${#tests[@]} test binaries and the corpus in $(( $(date +%s) - start )) s"
+if ((${#failed[@]})); then
+  echo "sanitize: FAILED: ${failed[*]}"
+  exit 1
+fi
