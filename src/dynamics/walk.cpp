@@ -125,7 +125,18 @@ inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask)
 }
 // A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
 // through it, and never right after a vertex (the straightest direction points inside).
-inline bool zero_root_exits(double inward_speed, bool at_vertex) { return !at_vertex && inward_speed < 0; }
+// Heading out means an inward speed below -1e-12 |v|: a direction within 1e-12 rad of
+// the edge runs along it. The transport map's rounding (~1e-16 rad) can make a velocity
+// tangent to an edge point out of both faces; with a bare sign test the disk then bounced
+// between them at t = 0 until `stalled` (found by tools/stress/walk_stress).
+constexpr double kGrazing2 = 1e-24;  // (1e-12)^2
+inline bool zero_root_exits(double inward_speed, Complex v, bool at_vertex) {
+  return !at_vertex && inward_speed < 0 && inward_speed * inward_speed > kGrazing2 * std::norm(v);
+}
+
+// Relative rounding of an edge direction, times the diameter over the edge length (see
+// arc_exit).
+constexpr double kEdgeDirectionNoise = 64 * std::numeric_limits<double>::epsilon();
 
 // atan2(n, d) for n >= 0. A face is usually a short arc of the orbit (phi/2 = n/d below
 // 1e-2): there the series of atan to x^7 is exact to rounding (the next term is x^9/9,
@@ -158,26 +169,58 @@ FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsig
     const double zr = dir.real() * v0.real() + dir.imag() * v0.imag();  // conj(dir) v0
     const double zi = dir.real() * v0.imag() - dir.imag() * v0.real();
     const double P = zi, Q = sigma * zr;
-    const bool on_edge = (mask >> i) & 1u;
-    const double C = on_edge ? 0.0 : std::max(0.0, edge_distance(F, i, p0)) * Om;
+    const double C = (mask >> i) & 1u ? 0.0 : std::max(0.0, edge_distance(F, i, p0)) * Om;
+    // Earlier than the best: angle(d, n) < angle(best_den, best_num).
+    auto offer = [&](double n, double d) {
+      if (best < 0 || best_den * n - best_num * d < 0) best_num = n, best_den = d, best = i;
+    };
+    if (C == 0) {
+      // Standing on the edge: |omega| d(phi) = 2 sin(phi/2) (P cos(phi/2) + Q sin(phi/2)),
+      // roots phi = 0 and phi/2 along (Q, -P) (or (-Q, P), whichever has n >= 0). The
+      // path leaves at phi = 0 if it heads out (P < 0), or, when it runs along the edge
+      // (|P| <= band |v|, below), if the circle curves out (Q < 0; |Q| ~ |v| there). A
+      // grazing circle that curves in stays in: its other root, at tan(phi/2) = -P/Q <=
+      // band, closes an excursion of ~band^2 radii, not an exit.
+      // Deciding grazing starts by the curvature, not by the sign of a rounded P alone,
+      // is what keeps the first exit: a tangent arc curving out had its real exit (phi =
+      // 0) skipped as grazing and its other root near 2 pi taken, and ran outside the
+      // face (walk_stress seed 2, starts 7475 and 10933: aimed along a sliver's edge).
+      // The band is 1e-12 rad, or the noise of the edge's direction if larger: a short
+      // edge's direction (and the transport rotation built from it) is known to about
+      // eps D / l rad in frames of size D (measured 5e-11 rad on needle_sphere's 3e-7
+      // edges, eps D / l = 2e-10); 64 eps D / l keeps clear of it. Inside the band the
+      // sign of P is rounding, Q is +-|v| to 1e-16 and decides.
+      const double band = std::max(1e-12, kEdgeDirectionNoise * F.diameter * F.inv_edge_len[i]);
+      const bool grazing = P * P <= band * band * (P * P + Q * Q);
+      if (grazing) {
+        if (!(Q < 0)) continue;  // curves in (or P = Q = 0: v = 0, refused at the start)
+        if (!at_vertex) {
+          offer(0.0, 1.0);  // phi = 0
+        } else {
+          // After a vertex pass_vertex takes the face the arc curves into; should rounding
+          // leave it curving out, leave at the tiny root (or 0), never near 2 pi.
+          offer(std::abs(P), -Q);
+        }
+        continue;
+      }
+      if (P < 0 && !at_vertex) {
+        offer(0.0, 1.0);  // heading out: phi = 0, nothing is earlier
+        continue;
+      }
+      // Heading in, or after a vertex (the zero root is never an exit there): the other.
+      if (P > 0) offer(P, -Q);
+      else offer(-P, Q);
+      continue;
+    }
     const double A = C + 2.0 * Q;
     const double disc = P * P - A * C;
     if (disc < 0) continue;  // the circle misses the edge's line
-    // On the entry edge C = 0 and sqrt(disc) = |P| exactly: no square root needed.
-    const double q = -(P + std::copysign(on_edge ? std::abs(P) : std::sqrt(disc), P));
-    const double roots[2][2] = {{q, A}, {C, q}};  // s = q/A and s = C/q
-    for (const auto& r : roots) {
-      const double num = r[0], den = r[1];
-      double n, d;
-      if (num == 0) {
-        if (den == 0 || !zero_root_exits(P, at_vertex)) continue;
-        n = 0, d = 1;  // phi = 0
-      } else {
-        n = std::abs(num), d = num > 0 ? den : -den;
-      }
-      // Earlier than the best: angle(d, n) < angle(best_den, best_num).
-      if (best < 0 || best_den * n - best_num * d < 0) best_num = n, best_den = d, best = i;
-    }
+    const double q = -(P + std::copysign(std::sqrt(disc), P));
+    // s = q/A and s = C/q, as half-angle vectors (sign(num) den, |num|); C > 0, so
+    // neither is at phi = 0. q = 0 only if P = A = 0: then s = C/q is phi = pi, and q/A
+    // is no root.
+    if (q != 0) offer(std::abs(q), q > 0 ? A : -A);
+    offer(C, q);
   }
   FaceExit x;
   if (best < 0) return x;  // a full circle inside the face
@@ -203,7 +246,7 @@ FaceExit line_exit(const WalkFace& F, Complex p0, Complex v0, unsigned mask) {
     const double P = inward_component(F, i, v0);
     if (!(P < 0)) continue;
     const double d0 = start_distance(F, i, p0, mask);
-    if (d0 == 0 && !zero_root_exits(P, at_vertex)) continue;
+    if (d0 == 0 && !zero_root_exits(P, v0, at_vertex)) continue;
     const double t = d0 / -P;
     if (t < x.t) x.t = t, x.edge = i;
   }
@@ -232,7 +275,10 @@ FaceExit parabola_exit(const WalkFace& F, Complex p0, Complex v0, Complex a, uns
     }
     for (double t : cand) {
       if (!(t >= 0) || t == kInf) continue;
-      if (t == 0 && !(d0 == 0 && (P < 0 || (P == 0 && alpha < 0)) && !at_vertex)) continue;
+      // At t = 0: heading out, or grazing (zero_root_exits's sense) and pulled out.
+      if (t == 0 && !(d0 == 0 && !at_vertex &&
+                      (zero_root_exits(P, v0, false) || (P * P <= kGrazing2 * std::norm(v0) && alpha < 0))))
+        continue;
       if (t < x.t) x.t = t, x.edge = i;
     }
   }
@@ -262,7 +308,7 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
   Complex v = v0;
   for (int i = 0; i < 3; ++i) {
     d[i] = start_distance(F, i, p0, mask);
-    if (d[i] == 0 && zero_root_exits(inward_component(F, i, v0), at_vertex)) {
+    if (d[i] == 0 && zero_root_exits(inward_component(F, i, v0), v0, at_vertex)) {
       FaceExit x;
       x.t = 0, x.edge = i, x.position = p0, x.velocity = v0;
       return x;
@@ -531,8 +577,20 @@ FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOpti
       return FaceChange::passed_vertex;
     }
     if (options.boundary == BoundaryPolicy::stop) return FaceChange::stopped;
-    st.velocity = -st.velocity;  // a boundary corner sends the disk back the way it came
-    mask = (1u << corner) | (1u << ((corner + 2) % 3));
+    // A boundary corner sends the disk back the way it came. Arriving from inside the
+    // face, -v points into the corner's wedge; it does not when the disk started at the
+    // corner heading off the face, or when an exit snapped to the corner ran nearly along
+    // an edge away from it. Then -v leaves the face at once: the walk ping-ponged at t = 0
+    // until `stalled`, or found no exit (`trapped`), or let an arc run outside the face.
+    // There the disk leaves along the wedge's bisector instead, at the same speed.
+    const int before = (corner + 2) % 3;  // the corner's other edge, ending at it
+    st.velocity = -st.velocity;
+    if (!(inward_component(F, corner, st.velocity) > 0 && inward_component(F, before, st.velocity) > 0)) {
+      // Non-zero: the corner angle is below pi (zero-area faces are refused).
+      const Complex bisector = F.edge_dir[corner] - F.edge_dir[before];
+      st.velocity = (std::abs(st.velocity) / std::abs(bisector)) * bisector;
+    }
+    mask = (1u << corner) | (1u << before);
     return FaceChange::reflected;
   }
   const WalkCrossing& c = S.crossing(3 * st.face + Index(e));
