@@ -143,6 +143,34 @@ TEST(Converge, RegularIcosphereFaceModelTrajectory) {
   }
 }
 
+TEST(Converge, RegularIcosphereTrajectoryAwayFromTheValence5VerticesIsSecondOrder) {
+  // The diagnosis of the stall above (README, convergence studies): the face model is off
+  // by O(1) in a band of width ~h around the icosphere's 12 valence-5 vertices, which
+  // costs a first-order heading error on paths that pass near them. A start at the
+  // centre of an icosahedron face with L = 4 (a circle of angular radius atan(1/4) = 14
+  // degrees, so the path keeps 37.4 - 28.1 = 9 degrees from every valence-5 vertex)
+  // converges at second order: measured 1.96 over levels 4..7 (1.89 over 3..8, 2.44 over
+  // 5..8). Asserted at the 1.8 over 4 levels.
+  const auto surface = parse_surface("sphere:R=1");
+  ConvergeOptions o;
+  o.quantity = ConvergeQuantity::trajectory;
+  o.levels = 4;
+  o.start_level = 4;
+  o.time = 1.0;
+  o.spin_momentum = 4.0;
+  o.explicit_start = true;
+  o.position = {0.0, 0.934172358963, 0.356822089773};  // (v0 + v1 + v2)/|.| of an icosahedron face
+  o.velocity = {-1.0, 0.0, 0.0};
+  const ConvergeResult r = run_convergence_study(*surface, o);
+  std::cout << "face-centre start, L = 4, T = 1: errors";
+  for (const auto& L : r.levels) std::cout << " " << L.errors[0];
+  std::cout << "; fitted order " << r.series[0].fitted_order << "\n";
+  EXPECT_GE(r.series[0].fitted_order, 1.8);
+  // Not asserted: the same start with L = 0 (straightest geodesics) gives only 1.22 over
+  // levels 4..7 (1.48 over 3..8, a plateau 4.6e-4, 4.3e-4 at levels 6, 7): the mesh's own
+  // geometry near the icosahedron's seams and vertices shows in geodesics too (README).
+}
+
 TEST(Converge, BadParametersThrow) {
   const auto sphere = parse_surface("sphere");
   const auto torus = parse_surface("torus");

@@ -1,6 +1,7 @@
 // gyrogauss converge SURFACE --levels K [--start-level J] [--irregular] [--seed S]
 //     [--quantity pointwise|weak|force|trajectory|holonomy] [--field face|linear|vertex|galerkin|all]
-//     [--time T] [-o TABLE.csv] [--plot PLOT.png] [--json]
+//     [--time T] [--mass M] [--spin-momentum L] [--speed V | --position X,Y,Z --velocity X,Y,Z]
+//     [-o TABLE.csv] [--plot PLOT.png] [--json]
 // A refinement study of one error quantity (MODEL.md section 8; studies/converge.h).
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,12 +28,12 @@ namespace {
 
 
 struct ConvergeArgs {
-  std::string surface, quantity = "trajectory", field = "face", output, plot;
+  std::string surface, quantity = "trajectory", field = "face", output, plot, position, velocity;
   int levels = 0, start_level = -1;
   bool irregular = false, json = false;
   unsigned long long seed = 1;
-  double time = 5;
-  bool start_level_given = false;
+  double time = 5, mass = 1, spin_momentum = 1, speed = 1;
+  bool start_level_given = false, speed_given = false;
 };
 
 
@@ -70,6 +71,20 @@ int run_converge(const ConvergeArgs& a) {
   o.seed = a.seed;
   o.time = a.time;
   if (!(a.time > 0) || !std::isfinite(a.time)) throw InputError("--time must be positive and finite");
+  if (a.position.empty() != a.velocity.empty()) throw UsageError("--position and --velocity go together");
+  if (!a.position.empty()) {
+    if (a.speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+    o.explicit_start = true;
+    o.position = parse_vec3(a.position, "--position");
+    o.velocity = parse_vec3(a.velocity, "--velocity");
+    if (!(norm(o.velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  }
+  if (!(a.mass > 0) || !std::isfinite(a.mass)) throw InputError("--mass must be positive and finite");
+  if (!std::isfinite(a.spin_momentum)) throw InputError("--spin-momentum must be finite");
+  if (!(a.speed > 0) || !std::isfinite(a.speed)) throw InputError("--speed must be positive and finite");
+  o.mass = a.mass;
+  o.spin_momentum = a.spin_momentum;
+  o.speed = a.speed;
   converge_resolutions(*surface, o);  // level checks before any work
   std::filesystem::path script;
   check_output_path(a.output, "-o");
@@ -128,6 +143,11 @@ int run_converge(const ConvergeArgs& a) {
                 {"irregular", r.irregular},
                 {"seed", a.seed},
                 {"time", r.time},
+                {"mass", o.mass},
+                {"spin_momentum", o.spin_momentum},
+                {"start", o.explicit_start ? nlohmann::json{{"position", {o.position.x, o.position.y, o.position.z}},
+                                                            {"velocity", {o.velocity.x, o.velocity.y, o.velocity.z}}}
+                                           : nlohmann::json{{"default", true}, {"speed", o.speed}}},
                 {"levels", levels},
                 {"observed_order", number_or_null(r.series[0].fitted_order)},
                 {"models", models}});
@@ -170,11 +190,17 @@ void add_converge(CLI::App& app, Runner& run) {
   sub->add_option("--quantity", args->quantity, "pointwise, weak, force, trajectory (default) or holonomy");
   sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
   sub->add_option("--time", args->time, "T of trajectory and holonomy (default 5)");
+  sub->add_option("--mass", args->mass, "disk mass m (default 1)");
+  sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");
+  auto* speed = sub->add_option("--speed", args->speed, "speed at compare's default start (default 1)");
+  sub->add_option("--position", args->position, "start X,Y,Z (projected onto the surface)");
+  sub->add_option("--velocity", args->velocity, "start velocity X,Y,Z (projected, length kept)");
   sub->add_option("-o,--output", args->output, "table as CSV");
   sub->add_option("--plot", args->plot, "log-log PNG of error against h");
   sub->add_flag("--json", args->json, "one JSON object on stdout");
-  sub->callback([args, start_level, &run] {
+  sub->callback([args, start_level, speed, &run] {
     args->start_level_given = start_level->count() > 0;
+    args->speed_given = speed->count() > 0;
     run = [args] { return run_converge(*args); };
   });
 }

@@ -176,6 +176,12 @@ ConvergeResult run_convergence_study(const Surface& surface, const ConvergeOptio
         CompareOptions co;
         co.fields = o.fields;
         co.time = o.time;
+        co.mass = o.mass;
+        co.spin_momentum = o.spin_momentum;
+        co.speed = o.speed;
+        co.explicit_start = o.explicit_start;
+        co.position = o.position;
+        co.velocity = o.velocity;
         const CompareResult cr = compare_with_surface(surface, mesh, co);
         for (const FieldComparison& c : cr.fields) {
           double e = 0;

@@ -53,6 +53,12 @@ struct ConvergeOptions {
   ConvergeQuantity quantity = ConvergeQuantity::trajectory;
   std::vector<FieldModelKind> fields{FieldModelKind::face};
   double time = 5.0;  // T of trajectory / holonomy
+  // The disk of trajectory / force / holonomy, as for compare (studies/compare.h): mass,
+  // L, and either the default start at `speed` or an explicit start (projected onto the
+  // surface, the velocity's length kept).
+  double mass = 1.0, spin_momentum = 1.0, speed = 1.0;
+  bool explicit_start = false;
+  Vec3 position, velocity;
   // Called before each level is computed: (level index, number of levels, faces).
   std::function<void(int, int, std::size_t)> progress;
 };
