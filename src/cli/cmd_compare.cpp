@@ -99,15 +99,7 @@ int run_compare(const CompareArgs& a) {
   o.fields = parse_field_model_kinds(a.field);
   o.samples = parse_compare_samples(a.samples);
   o.sample_seed = a.seed;
-  if (a.position.empty() != a.velocity.empty())
-    throw UsageError("--position and --velocity go together");
-  if (!a.position.empty()) {
-    if (a.speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
-    o.explicit_start = true;
-    o.position = parse_vec3(a.position, "--position");
-    o.velocity = parse_vec3(a.velocity, "--velocity");
-    if (!(norm(o.velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
-  }
+  o.explicit_start = parse_explicit_start(a.position, a.velocity, a.speed_given, o.position, o.velocity);
   o.mass = a.mass;
   o.spin_momentum = a.spin_momentum;
   o.axial_inertia = a.axial_inertia;

@@ -71,14 +71,7 @@ int run_converge(const ConvergeArgs& a) {
   o.seed = a.seed;
   o.time = a.time;
   if (!(a.time > 0) || !std::isfinite(a.time)) throw InputError("--time must be positive and finite");
-  if (a.position.empty() != a.velocity.empty()) throw UsageError("--position and --velocity go together");
-  if (!a.position.empty()) {
-    if (a.speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
-    o.explicit_start = true;
-    o.position = parse_vec3(a.position, "--position");
-    o.velocity = parse_vec3(a.velocity, "--velocity");
-    if (!(norm(o.velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
-  }
+  o.explicit_start = parse_explicit_start(a.position, a.velocity, a.speed_given, o.position, o.velocity);
   if (!(a.mass > 0) || !std::isfinite(a.mass)) throw InputError("--mass must be positive and finite");
   if (!std::isfinite(a.spin_momentum)) throw InputError("--spin-momentum must be finite");
   if (!(a.speed > 0) || !std::isfinite(a.speed)) throw InputError("--speed must be positive and finite");

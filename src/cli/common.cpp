@@ -72,6 +72,17 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
   return v;
 }
 
+bool parse_explicit_start(const std::string& position_text, const std::string& velocity_text, bool speed_given,
+                          Vec3& position, Vec3& velocity) {
+  if (position_text.empty() != velocity_text.empty()) throw UsageError("--position and --velocity go together");
+  if (position_text.empty()) return false;
+  if (speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+  position = parse_vec3(position_text, "--position");
+  velocity = parse_vec3(velocity_text, "--velocity");
+  if (!(norm(velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  return true;
+}
+
 CLI::Option* add_seed_option(CLI::App* sub, unsigned long long& seed, const std::string& help) {
   // CLI11 would read "-1" into an unsigned integer as 2^64 - 1: digits only.
   return sub->add_option("--seed", seed, help)

@@ -26,6 +26,13 @@ LoadedMesh load_mesh_args(const MeshArgs& args);
 // "X,Y,Z" -> Vec3; throws UsageError naming the option on anything else (NaN included).
 Vec3 parse_vec3(const std::string& text, const std::string& option);
 
+// The disk's start of compare and converge: --position and --velocity together (true:
+// an explicit start, parsed into position / velocity), or neither (false: the default
+// start at --speed). UsageError for one without the other or with --speed given;
+// InputError for a zero velocity.
+bool parse_explicit_start(const std::string& position_text, const std::string& velocity_text, bool speed_given,
+                          Vec3& position, Vec3& velocity);
+
 // --seed S: a non-negative integer (digits only, below 10^19; "-1" is refused rather than
 // wrapped to 2^64 - 1 as CLI11 would).
 CLI::Option* add_seed_option(CLI::App* sub, unsigned long long& seed, const std::string& help);

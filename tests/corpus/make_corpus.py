@@ -672,6 +672,14 @@ def cli_cases(c):
         cli("converge", name, [surf] + argv, exit, regex)
 
     conv("levels_zero", ["--levels", "0"], 1, r"--levels must be at least 2")
+    conv("mass_negative", ["--levels", "2", "--mass", "-1"], 1, r"--mass must be positive")
+    conv("spin_nan", ["--levels", "2", "--spin-momentum", "nan"], 1, r"--spin-momentum must be finite")
+    conv("position_without_velocity", ["--levels", "2", "--position", "1,0,0"], 2,
+         r"--position and --velocity go together")
+    conv("speed_with_position", ["--levels", "2", "--position", "1,0,0", "--velocity", "0,1,0", "--speed", "2"], 2,
+         r"--speed cannot be combined")
+    conv("velocity_zero", ["--levels", "2", "--position", "1,0,0", "--velocity", "0,0,0"], 1, r"--velocity is zero")
+    conv("speed_zero", ["--levels", "2", "--speed", "0"], 1, r"--speed must be positive")
     conv("levels_one", ["--levels", "1"], 1, r"--levels must be at least 2")
     conv("levels_negative", ["--levels", "-3"], 1, r"--levels must be at least 2")
     conv("levels_too_many", ["--levels", "31"], 1, r"--levels (31 is too large|.*)")
