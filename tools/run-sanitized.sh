@@ -18,7 +18,10 @@ CI_TESTS=(test_import test_import_contained test_fuzz_regressions test_validate 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGG_SANITIZE=ON -DGG_BUILD_BENCHMARKS=OFF >/dev/null
+# -O1 -g1 (line tables for the reports), asserts on: quicker to compile on 2 cores than
+# RelWithDebInfo, and what the sanitizers' documentation recommends.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DGG_SANITIZE=ON \
+  -DGG_BUILD_BENCHMARKS=OFF >/dev/null
 if [[ $stage == all ]]; then
   cmake --build "$build" -j"$jobs"
   mapfile -t tests < <(cd "$build/tests" && ls test_* | grep -v '\.' || true)
