@@ -78,6 +78,22 @@ TEST(FuzzRegressions, FoundInputs) {
 // fuzz_ply (15:25), UBSan: the message for a bad PLY index cast the value, read as a
 // double, to long long; for NaN (or 1e300) that is undefined. Now the value is printed
 // as read.
+// fuzz_gltf (17:12, final run): a .gltf whose text is a number beyond double range.
+// nlohmann::json::accept() refuses it, then parse() throws out_of_range (406), not
+// parse_error, which escaped read_gltf_assimp. Now an InputError naming the number.
+TEST(FuzzRegressions, GltfNumberBeyondDoubleIsRefusedNotThrownThrough) {
+  for (const std::string bytes : {"15e42949672950", "3E5122C371", "15e512201\"5", "[1e999]", "{\"asset\": 7E695}"}) {
+    SCOPED_TRACE(bytes);
+    EXPECT_NO_THROW(run(bytes, ".gltf"));  // the pipeline treats InputError as the normal outcome
+    try {
+      import_mesh_bytes(bytes, ".gltf");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("cannot read glTF: ", 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(FuzzRegressions, PlyIndexThatIsNotAnIntegerIsNamedAsRead) {
   const std::string head =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

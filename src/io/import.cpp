@@ -196,6 +196,10 @@ void read_gltf_assimp(std::string_view data, bool binary, const std::filesystem:
         [[maybe_unused]] const nlohmann::json parsed = nlohmann::json::parse(data.begin(), data.end());
       } catch (const nlohmann::json::parse_error& e) {
         throw InputError("cannot read glTF: not valid JSON at byte " + std::to_string(e.byte));
+      } catch (const nlohmann::json::out_of_range&) {  // found by fuzz_gltf: 7.69E7954489891...
+        throw InputError("cannot read glTF: a number beyond the range of double");
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(std::string("cannot read glTF: not valid JSON (") + e.what() + ")");
       }
       throw InputError("cannot read glTF: not valid JSON");
     }
