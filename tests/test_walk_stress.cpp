@@ -23,6 +23,13 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+// The walk's grazing band of edge e (walk.cpp, grazing_band): directions within it of
+// the edge run along it. 1e-12 rad, or 64 eps D / l on short edges (their direction
+// noise): 2.8e-10 on the needles' 3e-7 edges.
+double grazing_band(const WalkFace& F, int e) {
+  return std::max(1e-12, 64 * std::numeric_limits<double>::epsilon() * F.diameter / F.edge_len[e]);
+}
+
 #if defined(__SANITIZE_ADDRESS__)
 constexpr double kSanitizerFactor = 1.0 / 8;
 #elif defined(__has_feature)
@@ -260,7 +267,9 @@ TEST(WalkStressRegression, BoundaryCornerStartHeadingOffTheFaceReflectsIntoIt) {
 // bounced between them at t = 0 until `stalled` (walk_stress start 1524: mixed_open,
 // face, aimed along an edge at a needle's tip). Directions within 1e-12 rad of an edge
 // now run along it: time advances, for straight lines and arcs, along every interior
-// edge of every stress mesh, the velocity exactly along the edge or 1e-14 rad either way.
+// edge of every stress mesh, the velocity exactly along the edge, 1e-14 rad either way,
+// or half the edge's grazing band either way (on needle edges beyond 1e-12: there the
+// line and parabola searches once used a flat 1e-12 and the arcs the band).
 TEST(WalkStressRegression, PathAlongAnInteriorEdgeDoesNotBounceAtTimeZero) {
   int tried = 0;
   for (const auto& scp : scenes()) {
@@ -271,7 +280,8 @@ TEST(WalkStressRegression, PathAlongAnInteriorEdgeDoesNotBounceAtTimeZero) {
         for (int e = 0; e < 3; ++e) {
           if (S.crossing(3 * f + Index(e)).twin == kInvalidIndex) continue;
           const WalkFace& F = S.face(f);
-          for (double tilt : {0.0, 1e-14, -1e-14}) {
+          const double band = grazing_band(F, e);
+          for (double tilt : {0.0, 1e-14, -1e-14, 0.5 * band, -0.5 * band}) {
             for (double dir : {1.0, -1.0}) {
               WalkState start;
               start.face = f;
@@ -323,8 +333,8 @@ TEST(WalkStressRegression, TangentArcCurvingOutOfItsEntryEdgeLeavesAtOnce) {
 }
 
 // The property behind it, on every interior edge of every stress mesh: a start on the
-// edge's midpoint with the velocity along the edge or 1e-14 rad either way (inside the
-// grazing band, so the sign of the inward speed is rounding), both senses, arcs turning
+// edge's midpoint with the velocity along the edge, 1e-14 rad or half the grazing band
+// either way (inside the band, so the sign of the inward speed is rounding), both senses, arcs turning
 // either way with radii of 1e-2 to 10 face diameters: the first exit is never missed
 // (the midpoint of every in-face path stays in its face, walk_stress's tolerance), and
 // the path leaves at t = 0 at most once (out of the face it curves away from), never
@@ -346,7 +356,8 @@ TEST(WalkStressRegression, GrazingArcOnAnEdgeNeverRunsOutsideItsFace) {
           for (int e = 0; e < 3; ++e) {
             if (S.crossing(3 * f + Index(e)).twin == kInvalidIndex) continue;
             const WalkFace& F = S.face(f);
-            for (double tilt : {0.0, 1e-14, -1e-14}) {
+            const double band = grazing_band(F, e);
+            for (double tilt : {0.0, 1e-14, -1e-14, 0.5 * band, -0.5 * band}) {
               for (double dir : {1.0, -1.0}) {
                 WalkState start;
                 start.face = f;
@@ -366,7 +377,7 @@ TEST(WalkStressRegression, GrazingArcOnAnEdgeNeverRunsOutsideItsFace) {
                 // faces curve out (walk_stress.h, `stop`: the walk has no motion along
                 // an edge).
                 const double w = F.cyclotron_frequency * S.face(S.crossing(3 * f + Index(e)).twin / 3).cyclotron_frequency;
-                if (w > 0) EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " face " << f << " edge " << e;
+                if (w > 0) EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " face " << f << " edge " << e << " tilt " << tilt << " dir " << dir << " radius " << radius << " turn " << turn;
                 flips += w <= 0;
                 ++tried;
               }

@@ -123,20 +123,33 @@ inline double inward_component(const WalkFace& F, int i, Complex w) {
 inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask) {
   return (mask >> i) & 1u ? 0.0 : std::max(0.0, edge_distance(F, i, p));
 }
-// A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
-// through it, and never right after a vertex (the straightest direction points inside).
-// Heading out means an inward speed below -1e-12 |v|: a direction within 1e-12 rad of
-// the edge runs along it. The transport map's rounding (~1e-16 rad) can make a velocity
-// tangent to an edge point out of both faces; with a bare sign test the disk then bounced
-// between them at t = 0 until `stalled` (found by tools/stress/walk_stress).
-constexpr double kGrazing2 = 1e-24;  // (1e-12)^2
-inline bool zero_root_exits(double inward_speed, Complex v, bool at_vertex) {
-  return !at_vertex && inward_speed < 0 && inward_speed * inward_speed > kGrazing2 * std::norm(v);
-}
-
-// Relative rounding of an edge direction, times the diameter over the edge length (see
-// arc_exit).
+// Relative rounding of an edge direction, times the diameter over the edge length. A
+// short edge's direction (and the transport rotation built from it) is known to about
+// eps D / l rad in frames of size D (measured 5e-11 rad on needle_sphere's 3e-7 edges,
+// eps D / l = 2e-10); 64 eps D / l keeps clear of it.
 constexpr double kEdgeDirectionNoise = 64 * std::numeric_limits<double>::epsilon();
+// The grazing band of edge i, in radians: a direction within it of the edge runs along
+// the edge. 1e-12, or the edge's direction noise if larger. Inside the band the sign of
+// the inward speed is rounding: on a needle edge the transported velocity of a path
+// along it can point out of both faces by ~5e-11 rad, and with a bare sign test (or a
+// flat 1e-12) the disk bounced between them at t = 0 until `stalled` (found by
+// tools/stress/walk_stress). Every exit search (lines, parabolas, arcs, bracketed
+// paths) uses this one band. Running along the edge while pointing out by less than the
+// band leaves the face by at most band * l = max(1e-12 l, 64 eps D) before the next exit.
+inline double grazing_band(const WalkFace& F, int i) {
+  return std::max(1e-12, kEdgeDirectionNoise * F.diameter * F.inv_edge_len[i]);
+}
+// Whether the inward speed P of velocity v is within edge i's grazing band.
+inline bool grazing(const WalkFace& F, int i, double P, Complex v) {
+  const double band = grazing_band(F, i);
+  return P * P <= band * band * std::norm(v);
+}
+// A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
+// through it beyond the grazing band, and never right after a vertex (the straightest
+// direction points inside).
+inline bool zero_root_exits(const WalkFace& F, int i, double inward_speed, Complex v, bool at_vertex) {
+  return !at_vertex && inward_speed < 0 && !grazing(F, i, inward_speed, v);
+}
 
 // atan2(n, d) for n >= 0. A face is usually a short arc of the orbit (phi/2 = n/d below
 // 1e-2): there the series of atan to x^7 is exact to rounding (the next term is x^9/9,
@@ -177,30 +190,26 @@ FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsig
     if (C == 0) {
       // Standing on the edge: |omega| d(phi) = 2 sin(phi/2) (P cos(phi/2) + Q sin(phi/2)),
       // roots phi = 0 and phi/2 along (Q, -P) (or (-Q, P), whichever has n >= 0). The
-      // path leaves at phi = 0 if it heads out (P < 0), or, when it runs along the edge
-      // (|P| <= band |v|, below), if the circle curves out (Q < 0; |Q| ~ |v| there). A
-      // grazing circle that curves in stays in: its other root, at tan(phi/2) = -P/Q <=
-      // band, closes an excursion of ~band^2 radii, not an exit.
-      // Deciding grazing starts by the curvature, not by the sign of a rounded P alone,
-      // is what keeps the first exit: a tangent arc curving out had its real exit (phi =
-      // 0) skipped as grazing and its other root near 2 pi taken, and ran outside the
-      // face (walk_stress seed 2, starts 7475 and 10933: aimed along a sliver's edge).
-      // The band is 1e-12 rad, or the noise of the edge's direction if larger: a short
-      // edge's direction (and the transport rotation built from it) is known to about
-      // eps D / l rad in frames of size D (measured 5e-11 rad on needle_sphere's 3e-7
-      // edges, eps D / l = 2e-10); 64 eps D / l keeps clear of it. Inside the band the
-      // sign of P is rounding, Q is +-|v| to 1e-16 and decides.
-      const double band = std::max(1e-12, kEdgeDirectionNoise * F.diameter * F.inv_edge_len[i]);
-      const bool grazing = P * P <= band * band * (P * P + Q * Q);
-      if (grazing) {
+      // path leaves at phi = 0 if it heads out (P < 0); heading in, at the other root.
+      // Within the grazing band (|P| <= band |v|: the sign of P is rounding, Q is +-|v|
+      // to 1e-16) the curvature decides, not the sign of P alone:
+      //  - curving in (Q > 0): the path stays, whatever P's sign. Its other root, at
+      //    tan(phi/2) = -P/Q <= band, closes an excursion of ~band^2 radii, not an exit.
+      //  - curving out (Q < 0), heading out (P < 0): phi = 0. Skipping it as grazing took
+      //    the root near 2 pi, and the arc ran outside its face (walk_stress seed 2,
+      //    starts 7475 and 10933: aimed along a sliver's edge).
+      //  - curving out, heading in (P >= 0), or after a vertex (pass_vertex takes the
+      //    face the arc curves into; should rounding leave it curving out): the tiny arc
+      //    back to the edge, tan(phi/2) = |P| / -Q <= band, never the root near 2 pi. Its
+      //    end velocity is mirrored about the edge and points into the neighbour. Leaving
+      //    at phi = 0 instead handed the neighbour a velocity pointing out of it, beyond
+      //    its own band when its diameter is smaller (the band scales with the face), and
+      //    the disk bounced between the two at t = 0 (tests/test_walk_stress.cpp, arcs
+      //    tilted by half the band along short edges of mixed_closed and mixed_open).
+      if (grazing(F, i, P, v0)) {
         if (!(Q < 0)) continue;  // curves in (or P = Q = 0: v = 0, refused at the start)
-        if (!at_vertex) {
-          offer(0.0, 1.0);  // phi = 0
-        } else {
-          // After a vertex pass_vertex takes the face the arc curves into; should rounding
-          // leave it curving out, leave at the tiny root (or 0), never near 2 pi.
-          offer(std::abs(P), -Q);
-        }
+        if (P < 0 && !at_vertex) offer(0.0, 1.0);
+        else offer(std::abs(P), -Q);
         continue;
       }
       if (P < 0 && !at_vertex) {
@@ -246,7 +255,7 @@ FaceExit line_exit(const WalkFace& F, Complex p0, Complex v0, unsigned mask) {
     const double P = inward_component(F, i, v0);
     if (!(P < 0)) continue;
     const double d0 = start_distance(F, i, p0, mask);
-    if (d0 == 0 && !zero_root_exits(P, v0, at_vertex)) continue;
+    if (d0 == 0 && !zero_root_exits(F, i, P, v0, at_vertex)) continue;
     const double t = d0 / -P;
     if (t < x.t) x.t = t, x.edge = i;
   }
@@ -277,7 +286,7 @@ FaceExit parabola_exit(const WalkFace& F, Complex p0, Complex v0, Complex a, uns
       if (!(t >= 0) || t == kInf) continue;
       // At t = 0: heading out, or grazing (zero_root_exits's sense) and pulled out.
       if (t == 0 && !(d0 == 0 && !at_vertex &&
-                      (zero_root_exits(P, v0, false) || (P * P <= kGrazing2 * std::norm(v0) && alpha < 0))))
+                      (zero_root_exits(F, i, P, v0, false) || (grazing(F, i, P, v0) && alpha < 0))))
         continue;
       if (t < x.t) x.t = t, x.edge = i;
     }
@@ -308,7 +317,7 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
   Complex v = v0;
   for (int i = 0; i < 3; ++i) {
     d[i] = start_distance(F, i, p0, mask);
-    if (d[i] == 0 && zero_root_exits(inward_component(F, i, v0), v0, at_vertex)) {
+    if (d[i] == 0 && zero_root_exits(F, i, inward_component(F, i, v0), v0, at_vertex)) {
       FaceExit x;
       x.t = 0, x.edge = i, x.position = p0, x.velocity = v0;
       return x;
