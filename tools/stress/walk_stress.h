@@ -17,8 +17,13 @@
 //              the face too, to the same tolerance per path length in diameters (a path
 //              that leaves its face and comes back has all its exits on edges).
 //              A straight path (no spin or the vertex model, no gravity) is never trapped.
-//   time       t never decreases; the longest run of crossings at the same t is
-//              reported (the walk stops with `stalled` after max_zero_time_crossings).
+//   time       t never decreases, and no more than kMaxZeroTimeRun crossings in a row
+//              happen at the same t (the walk stops with `stalled` only after
+//              max_zero_time_crossings = 1000, so a run shorter than that is a bounce
+//              between two faces at t = 0 that a crossing limit of <= 1000 hides: seen
+//              in a 1e6-start run as runs of 1000 before the grazing fix of arc_exit).
+//              Honest zero-time steps are a vertex pass (one) and, at large t, crossings
+//              of sliver tips shorter than eps t (a few in a row); 16 leaves room for both.
 //   finite     position, velocity, psi, t finite.
 //   energy     m|v|^2/2 - m g.x relative to the scale m|v0|^2/2 + m|g| diag. face and
 //              vertex are closed forms (arcs, trochoids, parabolas; the crossings rotate
@@ -61,6 +66,7 @@ namespace gg::stress {
 inline constexpr double kInFaceTolerance = 1e-12;       // of the face diameter, see above
 inline constexpr double kExactEnergyTolerance = 1e-10;  // relative, face / vertex
 inline constexpr double kOdeEnergyPerUnit = 1e-10;  // relative, linear / galerkin, see above
+inline constexpr int kMaxZeroTimeRun = 16;           // crossings in a row at the same t, see above
 
 inline constexpr std::array<FieldModelKind, 4> kAllModels = {FieldModelKind::face, FieldModelKind::linear,
                                                              FieldModelKind::vertex, FieldModelKind::galerkin};
@@ -349,8 +355,9 @@ inline StartOutcome run_start(const Scene& sc, std::size_t model, const StartSpe
   // |inward speed| <= 1e-9 |v|, more on short edges) pulled out of both faces (a valley
   // under gravity, or the field changing sign across the edge): the walk has no motion
   // along an edge, so it bounces between the two faces at t = 0 and stops with
-  // `stalled`, as it should.
-  if (out.result.stop_reason == StopReason::stalled) {
+  // `stalled`, as it should (or reaches a crossing limit below 1000 bouncing: the same
+  // case, judged the same way).
+  if (out.result.stop_reason == StopReason::stalled || c.max_zero_run > kMaxZeroTimeRun) {
     const WalkState& f = out.result.final;
     const WalkFace& G = S.face(f.face);
     int e = 0;
@@ -365,6 +372,10 @@ inline StartOutcome run_start(const Scene& sc, std::size_t model, const StartSpe
     // walk.cpp, grazing_band); 1e-9 leaves room for the path's drift along the edge.
     const double band = std::max(1e-9, 64 * std::numeric_limits<double>::epsilon() * G.diameter / G.edge_len[e]);
     out.grazing_stall = best <= kInFaceTolerance * G.diameter && std::abs(P) <= band * std::abs(f.velocity);
+  }
+  if (c.max_zero_run > kMaxZeroTimeRun && !out.grazing_stall) {
+    std::snprintf(buf, sizeof buf, "%d crossings in a row at the same t (a bounce); ", c.max_zero_run);
+    out.failure += buf;
   }
   if (!expected_stop(out.result.stop_reason, sc.info.closed) && !out.grazing_stall) {
     out.failure += std::string("stop reason ") + to_string(out.result.stop_reason) + "; ";
