@@ -289,9 +289,20 @@ TEST(WalkStressRegression, PathAlongAnInteriorEdgeDoesNotBounceAtTimeZero) {
               start.velocity = dir * F.edge_dir[e] * std::polar(1.0, tilt);
               WalkLimits lim;
               lim.max_crossings = 20;
-              const WalkResult r = walk(S, start, lim, WalkOptions{});
+              InvariantSink chk;
+              chk.reset(S, sc.diag);
+              const WalkResult r = walk(S, start, lim, WalkOptions{}, &chk);
               EXPECT_NE(r.stop_reason, StopReason::stalled)
                   << sc.info.name << " " << to_string(kAllModels[m]) << " face " << f << " edge " << e;
+              // 20 crossings cannot reach `stalled` (1000 at t = 0): a bounce shows as a
+              // run of crossings at the same t. At most one (leaving at t = 0 through
+              // the edge), except for arcs where the field changes sign across the edge
+              // (both faces curve out: no motion along an edge, walk_stress.h).
+              const double w =
+                  F.cyclotron_frequency * S.face(S.crossing(3 * f + Index(e)).twin / 3).cyclotron_frequency;
+              if (m == 2 || w > 0)
+                EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " " << to_string(kAllModels[m]) << " face " << f
+                                               << " edge " << e << " tilt " << tilt << " dir " << dir;
               ++tried;
             }
           }
