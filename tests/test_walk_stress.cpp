@@ -343,6 +343,93 @@ TEST(WalkStressRegression, TangentArcCurvingOutOfItsEntryEdgeLeavesAtOnce) {
   }
 }
 
+// A trochoid (face model with gravity) standing on its entry edge and heading in by
+// 3e-9 rad while curving in: its distance to that edge, 4e-10 t + 0.1 t^2, is below the
+// rounding of an absolute position (1e-17) for t < 1e-8, and bracketed_exit read it off
+// p0 + displacement: the path looked outside from the start, left at t = 0, and bounced
+// between the two faces until `stalled` (walk_stress --seed 4 --field face, 1e6 starts x
+// 1e4 crossings: these 25, on every mesh but the sliver one mostly, after 1000 to 1800
+// crossings). Distances now come from the displacement. The same starts, every
+// invariant.
+TEST(WalkStressRegression, TrochoidHeadingIntoItsFaceIsNotOutsideFromTheStart) {
+  const auto& sc = scenes();
+  int stalls = 0;
+  for (std::uint64_t k : {48497, 54898, 97402, 100543, 272194, 273658, 447717, 452248, 557285, 560223, 563189, 673142,
+                          706274, 724814, 731827, 746697, 762814, 766359, 826258, 850964, 883122, 929779, 955921,
+                          966587, 978634}) {
+    const std::size_t mi = k % sc.size(), model = 0;  // --field face: one model
+    std::mt19937_64 rng = start_rng(4, k);
+    const StartSpec spec = random_start(*sc[mi], model, rng);
+    InvariantSink sink;
+    const StartOutcome o = run_start(*sc[mi], model, spec, 10000, sink);
+    SCOPED_TRACE("start " + std::to_string(k) + " " + sc[mi]->info.name);
+    EXPECT_TRUE(norm2(spec.gravity) > 0);
+    // Every invariant; a run of zero-time crossings only along an edge that both faces
+    // pull out of (the model's one honest stall, run_start): 7 of the 25 end so, after
+    // moving on for a while (their paths meet such an edge later).
+    EXPECT_TRUE(o.failure.empty()) << o.failure;
+    if (o.checks.max_zero_run > kMaxZeroTimeRun) EXPECT_TRUE(o.grazing_stall);
+    stalls += o.result.stop_reason == StopReason::stalled;
+  }
+  std::printf("trochoid regressions: 25 starts, %d end along an edge both faces pull out of\n", stalls);
+}
+
+// The property behind it: on every interior edge of every stress mesh, a trochoid
+// starting at the edge's midpoint heading into the face by 1e-9 or 1e-6 rad (beyond the
+// grazing band), along the edge either way, turning either way, with gravity of several
+// directions: its first crossing is at t > 0 (it is inside its face for a while), and it
+// stays in its faces. (Where both faces pull out of the edge it then zig-zags along it,
+// t advancing by tiny steps: the model's along-edge limit, not checked here.)
+TEST(WalkStressRegression, TrochoidStartingIntoItsFaceLeavesAfterTimeZero) {
+  int tried = 0;
+  std::mt19937_64 rng(20261217);
+  for (const auto& scp : scenes()) {
+    const Scene& sc = *scp;
+    const double B = sc.mean_abs_field[0] > 0 ? sc.mean_abs_field[0] : 1.0;
+    for (double turn : {1.0, -1.0}) {
+      // |v| = 1, m = 1: cyclotron radius 0.3 median edges; |g| ~ v^2 / median edge.
+      std::uniform_real_distribution<double> u(-1, 1);
+      const Vec3 g = (1.0 / sc.median_edge) * Vec3{u(rng), u(rng), u(rng)};
+      const WalkSurface S = WalkSurface::build(sc.mesh, sc.fields[0], {1, turn / (0.3 * sc.median_edge * B), 1}, g);
+      for (Index f = 0; f < sc.mesh.num_faces(); f += 2) {
+        for (int e = 0; e < 3; ++e) {
+          if (S.crossing(3 * f + Index(e)).twin == kInvalidIndex) continue;
+          const WalkFace& F = S.face(f);
+          for (double tilt : {1e-9, 1e-6}) {
+            for (double dir : {1.0, -1.0}) {
+              WalkState start;
+              start.face = f;
+              start.position = F.corner[e] + 0.5 * (F.corner[(e + 1) % 3] - F.corner[e]);
+              // Into the face: the inward normal is i dir_e (counter-clockwise faces).
+              start.velocity = dir * F.edge_dir[e] * std::polar(1.0, dir * tilt);
+              WalkLimits lim;
+              lim.max_crossings = 20;
+              InvariantSink chk;
+              chk.reset(S, sc.diag);
+              struct FirstCrossing final : WalkSampleSink {
+                InvariantSink* inner;
+                double t = -1;
+                void on_sample(const WalkSample& s) override {
+                  if (t < 0 && s.kind != SampleKind::start) t = s.state.t;
+                  inner->on_sample(s);
+                }
+              } first;
+              first.inner = &chk;
+              walk(S, start, lim, WalkOptions{}, &first);
+              EXPECT_GT(first.t, 0.0) << sc.info.name << " face " << f << " edge " << e << " tilt " << tilt << " dir "
+                                      << dir << " turn " << turn;
+              EXPECT_LE(chk.worst_outside, kInFaceTolerance);
+              EXPECT_LE(chk.worst_midpoint, kInFaceTolerance);
+              ++tried;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(tried, 3000);
+}
+
 // The property behind it, on every interior edge of every stress mesh: a start on the
 // edge's midpoint with the velocity along the edge, 1e-14 rad or half the grazing band
 // either way (inside the band, so the sign of the inward speed is rounding), both senses, arcs turning

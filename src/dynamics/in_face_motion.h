@@ -48,6 +48,16 @@ inline Complex phase_double_integral(double x) {
 struct InFaceState {
   Complex position, velocity;
 };
+// The displacement p(t) - p0 and the velocity v(t), without p0: its rounding is relative
+// to the displacement, not to |p0| (the exit search near t = 0 needs distances far below
+// eps |p0|: walk.cpp, bracketed_exit).
+inline InFaceState cyclotron_displacement(Complex v0, Complex a, double omega, double t) {
+  const double x = omega * t;
+  const Complex e = phase_integral(x);
+  const Complex rot(std::cos(x), std::sin(x));
+  if (a == Complex(0.0, 0.0)) return {v0 * (t * e), v0 * rot};
+  return {v0 * (t * e) + a * (t * t * phase_double_integral(x)), v0 * rot + a * (t * e)};
+}
 inline InFaceState cyclotron_motion(Complex p0, Complex v0, Complex a, double omega, double t) {
   const double x = omega * t;
   const Complex e = phase_integral(x);

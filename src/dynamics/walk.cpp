@@ -304,8 +304,14 @@ inline double safe_step(double d, double dd, double acc) {
 }
 
 // The first exit of a general in-face path (trochoid or numerically integrated). Motion
-// provides at(t) -> InFaceState and window_end(t): the end of the interval on which at()
-// may be called once t is reached (dense output), kInf for a closed form. Steps are the
+// provides at(t) -> InFaceState, the displacement p(t) - p0 and the velocity, and
+// window_end(t): the end of the interval on which at() may be called once t is reached
+// (dense output), kInf for a closed form. Edge distances are the start's plus the
+// displacement's inward component: near t = 0 a grazing path's distance (v_n t + a_n t^2
+// / 2, 1e-19 at t = 1e-9) is far below the rounding of an absolute position (eps |p| ~
+// 1e-17), and reading it off p0 + displacement made a path heading into its face look
+// outside from the start: it left at t = 0 and bounced between two faces until `stalled`
+// (walk_stress --seed 4, face model with gravity, 25 of 1e6 starts). Steps are the
 // safe steps above (no edge can be skipped), floored at 1e-9 of the face's crossing time
 // (a grazing dip shallower than ~acc h_min^2 / 8 could be missed there), then each
 // bracketed sign change is polished by toms748.
@@ -313,10 +319,10 @@ template <class Motion>
 FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v0, unsigned mask, double acc,
                         double vmax, double t_max) {
   const bool at_vertex = std::popcount(mask) >= 2;
-  double t = 0, d[3];
+  double t = 0, d[3], d_start[3];
   Complex v = v0;
   for (int i = 0; i < 3; ++i) {
-    d[i] = start_distance(F, i, p0, mask);
+    d[i] = d_start[i] = start_distance(F, i, p0, mask);
     if (d[i] == 0 && zero_root_exits(F, i, inward_component(F, i, v0), v0, at_vertex)) {
       FaceExit x;
       x.t = 0, x.edge = i, x.position = p0, x.velocity = v0;
@@ -346,9 +352,9 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
     int best = -1;
     double best_t = kInf;
     for (int i = 0; i < 3; ++i) {
-      d1[i] = edge_distance(F, i, s1.position);
+      d1[i] = d_start[i] + inward_component(F, i, s1.position);
       if (!(d1[i] < 0)) continue;
-      auto f = [&](double tau) { return edge_distance(F, i, motion.at(tau).position); };
+      auto f = [&](double tau) { return d_start[i] + inward_component(F, i, motion.at(tau).position); };
       double lo = t, flo = d[i];
       if (flo <= 0) {  // standing on the edge at t: find a point inside the bracket
         lo = t1;
@@ -369,7 +375,7 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
     if (best >= 0) {
       const InFaceState e = motion.at(best_t);
       FaceExit x;
-      x.t = best_t, x.edge = best, x.position = e.position, x.velocity = e.velocity;
+      x.t = best_t, x.edge = best, x.position = p0 + e.position, x.velocity = e.velocity;
       return x;
     }
     t = t1, v = s1.velocity;
@@ -380,10 +386,10 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
 
 // Closed-form trochoid (constant field, constant acceleration).
 struct TrochoidMotion {
-  Complex p0, v0, a;
+  Complex v0, a;
   double omega;
   double window_end(double) const { return kInf; }
-  InFaceState at(double t) const { return cyclotron_motion(p0, v0, a, omega, t); }
+  InFaceState at(double t) const { return cyclotron_displacement(v0, a, omega, t); }  // p - p0, v
 };
 
 // Barycentric coordinates (b1, b2) of a point of face F: distances to the opposite edges
@@ -397,9 +403,10 @@ inline std::pair<double, double> barycentric12(const WalkFace& F, Complex p) {
 // The in-face ODE of a linearly varying field (linear, galerkin):
 //     dp/dt = v,  dv/dt = i (L k(p) / m) v + a,
 // by runge_kutta_dopri5 with dense output, abs and rel tolerance 1e-12 (the speed drift
-// per face is of that order; it is reported, not corrected).
+// per face is of that order; it is reported, not corrected). The state holds the
+// displacement p - p0 (bracketed_exit reads edge distances off it, see there).
 struct OdeMotion {
-  using State = std::array<double, 4>;  // px, py, vx, vy
+  using State = std::array<double, 4>;  // px - p0x, py - p0y, vx, vy
   using Stepper = boost::numeric::odeint::dense_output_runge_kutta<
       boost::numeric::odeint::controlled_runge_kutta<boost::numeric::odeint::runge_kutta_dopri5<State>>>;
   static constexpr double kTolerance = 1e-12;
@@ -407,18 +414,18 @@ struct OdeMotion {
   const WalkFace* F;
   const double* corner_field;  // three corner values
   double coupling;             // L / m
-  Complex a;
+  Complex a, p0;
   Stepper stepper;
 
-  OdeMotion(const WalkFace& face, const double* corners, double l_over_m, Complex accel, Complex p0, Complex v0)
-      : F(&face), corner_field(corners), coupling(l_over_m), a(accel),
+  OdeMotion(const WalkFace& face, const double* corners, double l_over_m, Complex accel, Complex start, Complex v0)
+      : F(&face), corner_field(corners), coupling(l_over_m), a(accel), p0(start),
         stepper(boost::numeric::odeint::make_dense_output(kTolerance, kTolerance,
                                                           boost::numeric::odeint::runge_kutta_dopri5<State>())) {
     const double speed = std::abs(v0) + 1e-300;
-    stepper.initialize(State{p0.real(), p0.imag(), v0.real(), v0.imag()}, 0.0, 0.05 * face.diameter / speed);
+    stepper.initialize(State{0.0, 0.0, v0.real(), v0.imag()}, 0.0, 0.05 * face.diameter / speed);
   }
   void operator()(const State& x, State& dx, double) const {
-    const auto [b1, b2] = barycentric12(*F, Complex(x[0], x[1]));
+    const auto [b1, b2] = barycentric12(*F, p0 + Complex(x[0], x[1]));
     const double k = corner_field[0] + b1 * (corner_field[1] - corner_field[0]) + b2 * (corner_field[2] - corner_field[0]);
     const double w = coupling * k;
     dx = {x[2], x[3], -w * x[3] + a.real(), w * x[2] + a.imag()};
@@ -427,7 +434,7 @@ struct OdeMotion {
     while (stepper.current_time() <= t) stepper.do_step(std::ref(*this));
     return stepper.current_time();
   }
-  InFaceState at(double t) {
+  InFaceState at(double t) {  // p - p0, v
     State x;
     stepper.calc_state(t, x);
     return {Complex(x[0], x[1]), Complex(x[2], x[3])};
@@ -460,7 +467,7 @@ FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, dou
     if (!accelerated) return omega == 0 ? line_exit(F, st.position, st.velocity, mask)
                                         : arc_exit(F, st.position, st.velocity, omega, mask);
     if (omega == 0) return parabola_exit(F, st.position, st.velocity, a, mask);
-    TrochoidMotion m{st.position, st.velocity, a, omega};
+    TrochoidMotion m{st.velocity, a, omega};
     const MotionBounds b = motion_bounds(F, std::abs(omega), st.velocity, a);
     return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
   }
@@ -540,6 +547,7 @@ WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau)
                 st.position, st.velocity);
     while (m.stepper.current_time() < tau) m.stepper.do_step(std::ref(m));
     e = m.at(tau);
+    e.position += st.position;
   }
   out.position = e.position;
   out.velocity = e.velocity;
