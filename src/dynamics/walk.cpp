@@ -169,7 +169,9 @@ inline double half_angle(double n, double d) {
 // solved by the stable formula; each root s = num/den becomes the half-angle vector
 // (sign(num) den, |num|) of phi/2 in [0, pi), roots compared by cross products (one
 // atan2, for the winner only).
-FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsigned mask) {
+// Inlined into the walk loop: when GCC stopped doing so on its own (a larger exit search
+// beside it), the face model ran at 0.81x (bench_walk).
+[[gnu::always_inline]] inline FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsigned mask) {
   const bool at_vertex = std::popcount(mask) >= 2;
   const double Om = std::abs(omega);
   const double sigma = omega > 0 ? 1.0 : -1.0;
