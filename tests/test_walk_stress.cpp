@@ -23,13 +23,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The walk's grazing band of edge e (walk.cpp, grazing_band): directions within it of
-// the edge run along it. 1e-12 rad, or 64 eps D / l on short edges (their direction
-// noise): 2.8e-10 on the needles' 3e-7 edges.
-double grazing_band(const WalkFace& F, int e) {
-  return std::max(1e-12, 64 * std::numeric_limits<double>::epsilon() * F.diameter / F.edge_len[e]);
-}
-
 #if defined(__SANITIZE_ADDRESS__)
 constexpr double kSanitizerFactor = 1.0 / 8;
 #elif defined(__has_feature)

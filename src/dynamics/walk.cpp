@@ -123,22 +123,14 @@ inline double inward_component(const WalkFace& F, int i, Complex w) {
 inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask) {
   return (mask >> i) & 1u ? 0.0 : std::max(0.0, edge_distance(F, i, p));
 }
-// Relative rounding of an edge direction, times the diameter over the edge length. A
-// short edge's direction (and the transport rotation built from it) is known to about
-// eps D / l rad in frames of size D (measured 5e-11 rad on needle_sphere's 3e-7 edges,
-// eps D / l = 2e-10); 64 eps D / l keeps clear of it.
-constexpr double kEdgeDirectionNoise = 64 * std::numeric_limits<double>::epsilon();
-// The grazing band of edge i, in radians: a direction within it of the edge runs along
-// the edge. 1e-12, or the edge's direction noise if larger. Inside the band the sign of
-// the inward speed is rounding: on a needle edge the transported velocity of a path
-// along it can point out of both faces by ~5e-11 rad, and with a bare sign test (or a
-// flat 1e-12) the disk bounced between them at t = 0 until `stalled` (found by
-// tools/stress/walk_stress). Every exit search (lines, parabolas, arcs, bracketed
-// paths) uses this one band. Running along the edge while pointing out by less than the
-// band leaves the face by at most band * l = max(1e-12 l, 64 eps D) before the next exit.
-inline double grazing_band(const WalkFace& F, int i) {
-  return std::max(1e-12, kEdgeDirectionNoise * F.diameter * F.inv_edge_len[i]);
-}
+// The grazing band (walk.h, grazing_band): a direction within it of an edge runs along
+// the edge. Inside the band the sign of the inward speed is rounding: on a needle edge
+// the transported velocity of a path along it can point out of both faces by ~5e-11 rad,
+// and with a bare sign test (or a flat 1e-12) the disk bounced between them at t = 0
+// until `stalled` (found by tools/stress/walk_stress). Every exit search (lines,
+// parabolas, arcs, bracketed paths) uses this one band. Running along the edge while
+// pointing out by less than the band leaves the face by at most band * l = max(1e-12 l,
+// 64 eps D) before the next exit.
 // Whether the inward speed P of velocity v is within edge i's grazing band.
 inline bool grazing(const WalkFace& F, int i, double P, Complex v) {
   const double band = grazing_band(F, i);

@@ -18,6 +18,7 @@
 // output, abs/rel tolerance 1e-12) with the same bracketing on the dense output.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -118,6 +119,16 @@ struct WalkFace {
   Complex acceleration;        // gravity projected onto the face, in its frame
   double diameter;             // longest edge
 };
+
+// The grazing band of edge i of F, in radians: a velocity within it of the edge runs
+// along the edge (walk.cpp, where every exit search uses it). 1e-12, or the edge's
+// direction noise if larger: a short edge's direction (and the transport rotation built
+// from it) is known to about eps D / l rad in frames of size D (measured 5e-11 rad on
+// 3e-7 edges of a unit mesh, eps D / l = 2e-10); 64 eps D / l keeps clear of it.
+inline constexpr double kEdgeDirectionNoise = 64 * std::numeric_limits<double>::epsilon();
+inline double grazing_band(const WalkFace& F, int i) {
+  return std::max(1e-12, kEdgeDirectionNoise * F.diameter * F.inv_edge_len[i]);
+}
 // Per interior halfedge h = 3f + i: the crossing into the neighbour.
 struct WalkCrossing {
   Complex rotation;     // transport rotation f -> g

@@ -369,8 +369,8 @@ inline StartOutcome run_start(const Scene& sc, std::size_t model, const StartSpe
     }
     const double P = G.edge_dir[e].real() * f.velocity.imag() - G.edge_dir[e].imag() * f.velocity.real();
     // The walk's grazing band grows on short edges (64 eps D / l, their direction noise:
-    // walk.cpp, grazing_band); 1e-9 leaves room for the path's drift along the edge.
-    const double band = std::max(1e-9, 64 * std::numeric_limits<double>::epsilon() * G.diameter / G.edge_len[e]);
+    // walk.h, grazing_band); 1e-9 leaves room for the path's drift along the edge.
+    const double band = std::max(1e-9, grazing_band(G, e));
     out.grazing_stall = best <= kInFaceTolerance * G.diameter && std::abs(P) <= band * std::abs(f.velocity);
   }
   if (c.max_zero_run > kMaxZeroTimeRun && !out.grazing_stall) {
