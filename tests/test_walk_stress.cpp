@@ -41,6 +41,27 @@ double scale() {
   return (f > 0 ? f : 1.0) * kSanitizerFactor;
 }
 
+// The start the along-edge tests use: the midpoint of edge e of face f, the velocity
+// (|v| = 1) along the edge (dir = +-1) turned counter-clockwise by `angle` rad (the inward
+// normal is i dir_e: into the face when dir * angle > 0); 20 crossings, each sample to
+// `sink`.
+WalkResult walk_from_edge_midpoint(const WalkSurface& S, Index f, int e, double dir, double angle,
+                                   WalkSampleSink& sink) {
+  const WalkFace& F = S.face(f);
+  WalkState start;
+  start.face = f;
+  start.position = F.corner[e] + 0.5 * (F.corner[(e + 1) % 3] - F.corner[e]);
+  start.velocity = dir * F.edge_dir[e] * std::polar(1.0, angle);
+  WalkLimits lim;
+  lim.max_crossings = 20;
+  return walk(S, start, lim, WalkOptions{}, &sink);
+}
+// Whether the cyclotron frequency changes sign (or vanishes) across edge e of face f:
+// then a path along the edge curves out of both faces.
+bool field_changes_sign(const WalkSurface& S, Index f, int e) {
+  return S.face(f).cyclotron_frequency * S.face(S.crossing(3 * f + Index(e)).twin / 3).cyclotron_frequency <= 0;
+}
+
 const std::vector<std::unique_ptr<Scene>>& scenes() {
   static const auto s = build_scenes();
   return s;
@@ -276,24 +297,16 @@ TEST(WalkStressRegression, PathAlongAnInteriorEdgeDoesNotBounceAtTimeZero) {
           const double band = grazing_band(F, e);
           for (double tilt : {0.0, 1e-14, -1e-14, 0.5 * band, -0.5 * band}) {
             for (double dir : {1.0, -1.0}) {
-              WalkState start;
-              start.face = f;
-              start.position = F.corner[e] + 0.5 * (F.corner[(e + 1) % 3] - F.corner[e]);
-              start.velocity = dir * F.edge_dir[e] * std::polar(1.0, tilt);
-              WalkLimits lim;
-              lim.max_crossings = 20;
               InvariantSink chk;
               chk.reset(S, sc.diag);
-              const WalkResult r = walk(S, start, lim, WalkOptions{}, &chk);
+              const WalkResult r = walk_from_edge_midpoint(S, f, e, dir, tilt, chk);
               EXPECT_NE(r.stop_reason, StopReason::stalled)
                   << sc.info.name << " " << to_string(kAllModels[m]) << " face " << f << " edge " << e;
               // 20 crossings cannot reach `stalled` (1000 at t = 0): a bounce shows as a
               // run of crossings at the same t. At most one (leaving at t = 0 through
               // the edge), except for arcs where the field changes sign across the edge
               // (both faces curve out: no motion along an edge, walk_stress.h).
-              const double w =
-                  F.cyclotron_frequency * S.face(S.crossing(3 * f + Index(e)).twin / 3).cyclotron_frequency;
-              if (m == 2 || w > 0)
+              if (m == 2 || !field_changes_sign(S, f, e))
                 EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " " << to_string(kAllModels[m]) << " face " << f
                                                << " edge " << e << " tilt " << tilt << " dir " << dir;
               ++tried;
@@ -387,16 +400,8 @@ TEST(WalkStressRegression, TrochoidStartingIntoItsFaceLeavesAfterTimeZero) {
       for (Index f = 0; f < sc.mesh.num_faces(); f += 2) {
         for (int e = 0; e < 3; ++e) {
           if (S.crossing(3 * f + Index(e)).twin == kInvalidIndex) continue;
-          const WalkFace& F = S.face(f);
           for (double tilt : {1e-9, 1e-6}) {
             for (double dir : {1.0, -1.0}) {
-              WalkState start;
-              start.face = f;
-              start.position = F.corner[e] + 0.5 * (F.corner[(e + 1) % 3] - F.corner[e]);
-              // Into the face: the inward normal is i dir_e (counter-clockwise faces).
-              start.velocity = dir * F.edge_dir[e] * std::polar(1.0, dir * tilt);
-              WalkLimits lim;
-              lim.max_crossings = 20;
               InvariantSink chk;
               chk.reset(S, sc.diag);
               struct FirstCrossing final : WalkSampleSink {
@@ -408,7 +413,7 @@ TEST(WalkStressRegression, TrochoidStartingIntoItsFaceLeavesAfterTimeZero) {
                 }
               } first;
               first.inner = &chk;
-              walk(S, start, lim, WalkOptions{}, &first);
+              walk_from_edge_midpoint(S, f, e, dir, dir * tilt, first);  // into the face
               EXPECT_GT(first.t, 0.0) << sc.info.name << " face " << f << " edge " << e << " tilt " << tilt << " dir "
                                       << dir << " turn " << turn;
               EXPECT_LE(chk.worst_outside, kInFaceTolerance);
@@ -450,15 +455,9 @@ TEST(WalkStressRegression, GrazingArcOnAnEdgeNeverRunsOutsideItsFace) {
             const double band = grazing_band(F, e);
             for (double tilt : {0.0, 1e-14, -1e-14, 0.5 * band, -0.5 * band}) {
               for (double dir : {1.0, -1.0}) {
-                WalkState start;
-                start.face = f;
-                start.position = F.corner[e] + 0.5 * (F.corner[(e + 1) % 3] - F.corner[e]);
-                start.velocity = dir * F.edge_dir[e] * std::polar(1.0, tilt);
-                WalkLimits lim;
-                lim.max_crossings = 20;
                 InvariantSink chk;
                 chk.reset(S, sc.diag);
-                const WalkResult r = walk(S, start, lim, WalkOptions{}, &chk);
+                walk_from_edge_midpoint(S, f, e, dir, tilt, chk);
                 EXPECT_LE(chk.worst_midpoint, kInFaceTolerance)
                     << sc.info.name << " radius " << radius << " turn " << turn << " face " << f << " edge " << e
                     << " tilt " << tilt << " dir " << dir;
@@ -467,9 +466,11 @@ TEST(WalkStressRegression, GrazingArcOnAnEdgeNeverRunsOutsideItsFace) {
                 // t = 0 only where the field changes sign across the edge, so that both
                 // faces curve out (walk_stress.h, `stop`: the walk has no motion along
                 // an edge).
-                const double w = F.cyclotron_frequency * S.face(S.crossing(3 * f + Index(e)).twin / 3).cyclotron_frequency;
-                if (w > 0) EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " face " << f << " edge " << e << " tilt " << tilt << " dir " << dir << " radius " << radius << " turn " << turn;
-                flips += w <= 0;
+                const bool flip = field_changes_sign(S, f, e);
+                if (!flip)
+                  EXPECT_LE(chk.max_zero_run, 1) << sc.info.name << " face " << f << " edge " << e << " tilt " << tilt
+                                                 << " dir " << dir << " radius " << radius << " turn " << turn;
+                flips += flip;
                 ++tried;
               }
             }
