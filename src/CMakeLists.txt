@@ -6,7 +6,7 @@ list(FILTER GG_LIB_SOURCES EXCLUDE REGEX "/cli/")
 # The few files that include CGAL are compiled apart: CGAL's target adds -frounding-math,
 # which we do not want on the hot paths. Add a file here when it starts including CGAL.
 set(GG_CGAL_SOURCES)
-foreach(f mesh/repair.cpp mesh/validate.cpp)
+foreach(f mesh/repair.cpp mesh/validate.cpp reconstruction/jets.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
     list(APPEND GG_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${f})
   endif()

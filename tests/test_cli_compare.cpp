@@ -26,7 +26,10 @@ TEST(CliCompare, JsonFields) {
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["surface"], "sphere:R=1");
   EXPECT_EQ(j["faces"].get<int>(), 1280);
-  ASSERT_EQ(j["fields"].size(), 4u);
+  // all = the four mesh models, jet and exact (an analytic surface), in that order.
+  ASSERT_EQ(j["fields"].size(), 6u);
+  const char* names[] = {"face", "linear", "vertex", "galerkin", "jet", "exact"};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(j["fields"][i]["field"], names[i]);
   for (const auto& f : j["fields"]) {
     for (const char* k : {"field", "force", "flux", "trajectory"}) EXPECT_TRUE(f.contains(k)) << k;
     for (const char* k : {"max", "l2"}) EXPECT_TRUE(f["force"].contains(k)) << k;
@@ -41,6 +44,11 @@ TEST(CliCompare, JsonFields) {
   EXPECT_NEAR(j["exact_total_flux"].get<double>(), 4 * M_PI, 1e-8);
   // vertex model: no field, so the force error is L |v| K = 1 everywhere.
   EXPECT_NEAR(j["fields"][2]["force"]["max"].get<double>(), 1.0, 1e-12);
+  // exact puts the very flux the comparison measures against on each face (the same
+  // quadrature): its flux error is zero; jet's K is the reconstruction's, far closer to
+  // K = 1 than the angle defect's mean on a level-3 icosphere.
+  EXPECT_EQ(j["fields"][5]["flux"]["max"].get<double>(), 0.0);
+  EXPECT_LT(j["fields"][4]["force"]["max"].get<double>(), 0.2 * j["fields"][0]["force"]["max"].get<double>());
 }
 
 TEST(CliCompare, ErrorFallsUnderRefinement) {
@@ -74,7 +82,7 @@ TEST(CliCompare, TableCsvAndPlot) {
   EXPECT_EQ(header.rfind("field,faces,h,force_max,force_l2,flux_max", 0), 0u) << header;
   int rows = 0;
   while (std::getline(in, line)) ++rows;
-  EXPECT_EQ(rows, 4);
+  EXPECT_EQ(rows, 6);
   // matplotlib is a Debian package of the environment (python3-matplotlib).
   ASSERT_TRUE(std::filesystem::exists(png));
   std::ifstream p(png, std::ios::binary);

@@ -22,6 +22,7 @@
 #include "cli/plot.h"
 #include "core/error.h"
 #include "mesh/load.h"
+#include "reconstruction/reconstructed_surface.h"
 #include "studies/compare.h"
 #include "surfaces/surface.h"
 
@@ -30,8 +31,10 @@ namespace {
 
 
 struct CompareArgs {
-  std::string surface, field = "face", samples = "centroids", position, velocity, output, plot;
+  std::string surface, field = "face", samples = "centroids", position, velocity, output, plot, jet_degree = "4";
+  MeshArgs mesh;  // path = the positional when it names an existing file
   int resolution = 0;
+  bool resolution_given = false;
   bool irregular = false, json = false;
   unsigned long long seed = 1;
   double mass = 1, spin_momentum = 1, axial_inertia = 1, speed = 1, time = 5;
@@ -93,10 +96,19 @@ nlohmann::json field_json(const FieldComparison& c) {
 }
 
 int run_compare(const CompareArgs& a) {
-  // Usage first (exit 2), then values (exit 1).
-  const std::unique_ptr<Surface> surface = parse_surface(a.surface);
+  // Usage first (exit 2), then values (exit 1). A positional naming an existing file is a
+  // mesh: its smooth side is its reconstructed surface.
+  const bool mesh_file = names_mesh_file(a.surface);
+  std::unique_ptr<Surface> analytic;
+  if (!mesh_file) {
+    analytic = parse_surface(a.surface);
+    if (!a.resolution_given) throw UsageError("compare SURFACE needs --resolution N (as for generate)");
+  } else if (a.resolution_given || a.irregular) {
+    throw UsageError("--resolution and --irregular are for a surface spec, not for the mesh file " + a.surface);
+  }
   CompareOptions o;
-  o.fields = parse_field_model_kinds(a.field);
+  o.fields = parse_field_list(a.field, !mesh_file);
+  o.jet_degree = parse_jet_degree(a.jet_degree);
   o.samples = parse_compare_samples(a.samples);
   o.sample_seed = a.seed;
   o.explicit_start = parse_explicit_start(a.position, a.velocity, a.speed_given, o.position, o.velocity);
@@ -118,14 +130,25 @@ int run_compare(const CompareArgs& a) {
   check_output_path(a.plot, "--plot");
   if (!a.plot.empty()) script = require_plot_tools();
 
-  GenerateOptions g;
-  g.resolution = a.resolution;
-  g.irregular = a.irregular;
-  g.seed = a.seed;
-  LoadedMesh m = load_soup(generate_mesh(*surface, g), {}, surface->spec());
-  const CompareResult r = compare_with_surface(*surface, m.mesh, o);
+  LoadedMesh m;
+  std::unique_ptr<ReconstructedSurface> reconstruction;
+  if (mesh_file) {
+    MeshArgs ma = a.mesh;
+    ma.path = a.surface;
+    m = load_mesh_args(ma);
+    reconstruction = std::make_unique<ReconstructedSurface>(ReconstructedSurface::build(m.mesh, {o.jet_degree}));
+    reconstruction->set_label(std::filesystem::path(a.surface).filename().string());
+  } else {
+    GenerateOptions g;
+    g.resolution = a.resolution;
+    g.irregular = a.irregular;
+    g.seed = a.seed;
+    m = load_soup(generate_mesh(*analytic, g), {}, analytic->spec());
+  }
+  const Surface& surface = analytic ? *analytic : static_cast<const Surface&>(*reconstruction);
+  const CompareResult r = compare_with_surface(surface, m.mesh, o);
 
-  if (!a.plot.empty()) write_plot(a, script, *surface, m.mesh, r);
+  if (!a.plot.empty()) write_plot(a, script, surface, m.mesh, r);
   if (!a.output.empty()) {
     std::ofstream out(a.output);
     if (!out) throw InputError("cannot write " + a.output);
@@ -140,8 +163,9 @@ int run_compare(const CompareArgs& a) {
   }
   if (a.json) {
     nlohmann::json j = {{"surface", r.surface},
-                        {"resolution", a.resolution},
+                        {"resolution", mesh_file ? nlohmann::json(nullptr) : nlohmann::json(a.resolution)},
                         {"irregular", a.irregular},
+                        {"mesh_file", mesh_file ? nlohmann::json(a.surface) : nlohmann::json(nullptr)},
                         {"vertices", r.vertices},
                         {"faces", r.faces},
                         {"mean_edge_length", r.mean_edge_length},
@@ -157,6 +181,8 @@ int run_compare(const CompareArgs& a) {
     print_json(j);
     return 0;
   }
+  if (mesh_file)
+    std::printf("%s against its reconstructed surface (jets of degree %d): ", a.surface.c_str(), o.jet_degree);
   std::printf("%s resolution %d%s: %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n",
               r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "", unsigned(r.vertices),
               unsigned(r.faces), r.mean_edge_length, o.time, o.spin_momentum, o.mass, norm(r.start_velocity));
@@ -173,14 +199,22 @@ void add_compare(CLI::App& app, Runner& run) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* sub = app.add_subcommand(
       "compare",
-      "Compare a generated mesh of an analytic surface with the surface itself (MODEL.md section 8): the "
-      "force L|v|B of each field model against L|v|K, the flux per face against the exact integral of K "
-      "over the face's projection, and the walk against the smooth integrator from the same start.");
-  sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
-  sub->add_option("--resolution", args->resolution, "as for generate")->required();
+      "Compare a mesh with the smooth surface behind it (docs/validation.md): a generated mesh of an analytic "
+      "surface against the surface, or a mesh file against its reconstructed surface. The force L|v|B of "
+      "each field model against L|v|K, the flux per face against the integral of K over the face's "
+      "projection, and the walk against the smooth integrator from the same start.");
+  sub->add_option("SURFACE", args->surface,
+                  "NAME[:key=value,...] as for generate, or a mesh file (its smooth side is its reconstruction)")
+      ->required();
+  auto* resolution =
+      sub->add_option("--resolution", args->resolution, "as for generate (surface specs only; required there)");
+  sub->add_flag("--repair", args->mesh.repair, "mesh file: repair what can be repaired (as for info)");
+  sub->add_option("--weld-tolerance", args->mesh.weld_tolerance, "mesh file: weld corners closer than this");
+  sub->add_option("--jet-degree", args->jet_degree, "degree of the reconstruction's jets: 2, 3 or 4 (default)");
   sub->add_flag("--irregular", args->irregular, "jittered mesh (as for generate)");
   add_seed_option(sub, args->seed, "seed of the jitter and of --samples random (default 1)");
-  sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
+  sub->add_option("--field", args->field,
+                  "face (default), linear, vertex, galerkin, jet, exact (surface specs only), a comma list, or all");
   sub->add_option("--mass", args->mass, "disk mass m (default 1)");
   sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");
   sub->add_option("--axial-inertia", args->axial_inertia, "axial moment of inertia (default 1)");
@@ -194,8 +228,9 @@ void add_compare(CLI::App& app, Runner& run) {
   sub->add_option("-o,--output", args->output, "table as CSV");
   sub->add_option("--plot", args->plot, "PNG of both trajectories over the surface coloured by K");
   sub->add_flag("--json", args->json, "one JSON object on stdout");
-  sub->callback([args, speed, &run] {
+  sub->callback([args, speed, resolution, &run] {
     args->speed_given = speed->count() > 0;
+    args->resolution_given = resolution->count() > 0;
     run = [args] { return run_compare(*args); };
   });
 }

@@ -1,6 +1,8 @@
-// gyrogauss curvature MESH [--area barycentric|voronoi] [--reference SURFACE]
-//                          [-o OUT.csv|OUT.ply|OUT.vtk] [--json]            (CLI.md)
-// Discrete Gaussian curvature and the Gauss-Bonnet balance (MODEL.md section 3).
+// gyrogauss curvature MESH [--method defect|jet] [--jet-degree D] [--area barycentric|voronoi]
+//                          [--reference SURFACE] [-o OUT.csv|OUT.ply|OUT.vtk] [--json]
+// Discrete Gaussian curvature and the Gauss-Bonnet balance (docs/model.md, "Discrete
+// Gaussian curvature"), or the vertex jets' K, H, k1, k2 (docs/model.md, "The
+// reconstructed surface").
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "core/error.h"
 #include "geometry/curvature.h"
 #include "io/export.h"
+#include "reconstruction/jets.h"
 #include "surfaces/surface.h"
 
 namespace gg::cli {
@@ -23,6 +26,7 @@ namespace {
 struct CurvatureArgs {
   MeshArgs mesh;
   std::string area = "barycentric";
+  std::string method = "defect", jet_degree = "4";
   std::string reference;
   std::string output;
   bool json = false;
@@ -55,25 +59,37 @@ double colour_range(const HalfedgeMesh& mesh, const std::vector<double>& k) {
   return r;
 }
 
-void write_csv(const std::string& path, const HalfedgeMesh& mesh, const Curvature& c) {
+// The jet columns of --method jet: H, k1, k2 per vertex (0 at isolated vertices).
+struct JetColumns {
+  std::vector<double> H, k1, k2;
+};
+
+void write_csv(const std::string& path, const HalfedgeMesh& mesh, const Curvature& c, const JetColumns* jet) {
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open for writing");
-  out << "vertex,x,y,z,boundary,angle_defect,area,K\n";
-  char buf[256];
+  out << (jet ? "vertex,x,y,z,boundary,angle_defect,area,K,H,k1,k2\n" : "vertex,x,y,z,boundary,angle_defect,area,K\n");
+  char buf[384];
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
     const Vec3& p = mesh.position(v);
     // For a boundary vertex the angle_defect column holds 0 (its turning is not curvature).
-    std::snprintf(buf, sizeof buf, "%u,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g\n", v, p.x, p.y, p.z,
-                  int(c.boundary[v]), c.angle_defect[v], c.vertex_area[v], c.curvature_density[v]);
-    out << buf;
+    int n = std::snprintf(buf, sizeof buf, "%u,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g", v, p.x, p.y, p.z,
+                          int(c.boundary[v]), c.angle_defect[v], c.vertex_area[v], c.curvature_density[v]);
+    if (jet) std::snprintf(buf + n, sizeof buf - std::size_t(n), ",%.17g,%.17g,%.17g", jet->H[v], jet->k1[v], jet->k2[v]);
+    out << buf << '\n';
   }
   out.flush();
   if (!out) throw InputError(path + ": write failed");
 }
 
-void write_mesh_output(const std::string& path, const HalfedgeMesh& mesh, const Curvature& c, double range) {
+void write_mesh_output(const std::string& path, const HalfedgeMesh& mesh, const Curvature& c, double range,
+                       const JetColumns* jet) {
   VertexAttributes attr;
   attr.scalars.push_back({"K", c.curvature_density});
+  if (jet) {
+    attr.scalars.push_back({"H", jet->H});
+    attr.scalars.push_back({"k1", jet->k1});
+    attr.scalars.push_back({"k2", jet->k2});
+  }
   attr.scalars.push_back({"angle_defect", c.angle_defect});
   attr.scalars.push_back({"boundary_turning", c.boundary_turning});
   attr.scalars.push_back({"area", c.vertex_area});
@@ -93,6 +109,10 @@ nlohmann::json gauss_bonnet_json(const GaussBonnet& gb) {
 int run_curvature(const CurvatureArgs& args) {
   // Usage first (exit 2), then input (exit 1).
   const VertexAreaKind area = parse_vertex_area_kind(args.area);
+  if (args.method != "defect" && args.method != "jet")
+    throw UsageError("unknown --method '" + args.method + "' (expected defect or jet)");
+  const bool jet_method = args.method == "jet";
+  const int jet_degree = parse_jet_degree(args.jet_degree);
   std::unique_ptr<Surface> reference;
   if (!args.reference.empty()) reference = parse_surface(args.reference);
   const OutputKind out_kind = output_kind(args.output);
@@ -100,7 +120,30 @@ int run_curvature(const CurvatureArgs& args) {
 
   const LoadedMesh m = load_mesh_args(args.mesh);
   const HalfedgeMesh& mesh = m.mesh;
-  const Curvature c = compute_curvature(mesh, {area});
+  Curvature c = compute_curvature(mesh, {area});
+  // --method jet: the K column (and the error, the colours) become the jets' K; the
+  // Gauss-Bonnet balance stays the angle defect's (exact), beside sum K_jet A_v - 2 pi chi.
+  std::optional<Jets> jets;
+  JetColumns jet_columns;
+  double jet_total = 0;
+  if (jet_method) {
+    jets = fit_vertex_jets(mesh, {jet_degree});
+    const Index nv = mesh.num_vertices();
+    jet_columns.H.assign(nv, 0.0), jet_columns.k1.assign(nv, 0.0), jet_columns.k2.assign(nv, 0.0);
+    for (Index v = 0; v < nv; ++v) {
+      const VertexJet& j = jets->vertex[v];
+      if (!j.valid) {
+        c.curvature_density[v] = 0;
+        continue;
+      }
+      c.curvature_density[v] = j.gaussian_curvature();
+      jet_columns.H[v] = j.mean_curvature();
+      jet_columns.k1[v] = j.k1;
+      jet_columns.k2[v] = j.k2;
+      jet_total += c.curvature_density[v] * c.vertex_area[v];
+    }
+  }
+  const JetColumns* jet_out = jet_method ? &jet_columns : nullptr;
   double k_min = 0, k_max = 0, total_area = 0;
   bool any = false;
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
@@ -115,13 +158,14 @@ int run_curvature(const CurvatureArgs& args) {
   if (reference) err = compare_with_surface(mesh, c, *reference);
   const double range = colour_range(mesh, c.curvature_density);
 
-  if (out_kind == OutputKind::csv) write_csv(args.output, mesh, c);
-  if (out_kind == OutputKind::mesh) write_mesh_output(args.output, mesh, c, range);
+  if (out_kind == OutputKind::csv) write_csv(args.output, mesh, c, jet_out);
+  if (out_kind == OutputKind::mesh) write_mesh_output(args.output, mesh, c, range, jet_out);
 
   if (args.json) {
     nlohmann::json j = {{"vertices", mesh.num_vertices()},
                         {"faces", mesh.num_faces()},
                         {"area_kind", to_string(area)},
+                        {"method", args.method},
                         {"gauss_bonnet", gauss_bonnet_json(c.total)},
                         {"K_min", k_min},
                         {"K_max", k_max},
@@ -131,6 +175,14 @@ int run_curvature(const CurvatureArgs& args) {
     for (const auto& gb : c.components) comps.push_back(gauss_bonnet_json(gb));
     j["components"] = comps;
     if (err) j["error"] = {{"max", err->max}, {"l2", err->l2}, {"reference", reference->spec()}};
+    if (jets)
+      j["jet"] = {{"degree", jets->degree},
+                  {"fallbacks", jets->fallbacks},
+                  {"boundary_vertices", jets->boundary_vertices},
+                  {"max_rings", jets->max_rings},
+                  {"max_condition", jets->max_condition},
+                  {"sum_K_area", jet_total},
+                  {"sum_K_area_minus_two_pi_chi", jet_total - c.total.two_pi_chi}};
     if (!args.output.empty()) j["output"] = args.output;
     print_json(j);
     return 0;
@@ -144,7 +196,16 @@ int run_curvature(const CurvatureArgs& args) {
                 c.total.sum_angle_defect, c.total.sum_boundary_turning, c.total.two_pi_chi,
                 c.total.euler_characteristic, c.total.residual);
   o << buf;
-  std::snprintf(buf, sizeof buf, "  K              min %.6g  max %.6g  (colour range +-%.6g)\n", k_min, k_max, range);
+  if (jets) {
+    std::snprintf(buf, sizeof buf,
+                  "  jets           degree %d, %u fallback(s) to a lower degree, up to %d rings, condition <= %.3g\n"
+                  "                 sum K_jet A_v - 2 pi chi = %.3g\n",
+                  jets->degree, unsigned(jets->fallbacks), jets->max_rings, jets->max_condition,
+                  jet_total - c.total.two_pi_chi);
+    o << buf;
+  }
+  std::snprintf(buf, sizeof buf, "  K (%s)%s min %.6g  max %.6g  (colour range +-%.6g)\n", args.method.c_str(),
+                jet_method ? "       " : "    ", k_min, k_max, range);
   o << buf;
   std::snprintf(buf, sizeof buf, "  area           %.10g\n", total_area);
   o << buf;
@@ -162,6 +223,10 @@ void add_curvature(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
       "curvature", "Discrete Gaussian curvature (angle defect / vertex area) and the Gauss-Bonnet balance");
   add_mesh_args(sub, args->mesh);
+  sub->add_option("--method", args->method,
+                  "defect (default): angle defect / vertex area; jet: K of the osculating jet fitted at each vertex "
+                  "(docs/model.md, \"The reconstructed surface\"), with H, k1, k2 columns");
+  sub->add_option("--jet-degree", args->jet_degree, "Degree of the jets of --method jet: 2, 3 or 4 (default)");
   sub->add_option("--area", args->area, "Vertex area: barycentric (default) or voronoi (mixed, Meyer et al.)");
   sub->add_option("--reference", args->reference,
                   "Analytic surface (e.g. torus:a=2,b=1): compare K_v with its exact K at the closest point");

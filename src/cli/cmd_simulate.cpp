@@ -1,8 +1,11 @@
 // gyrogauss simulate MESH --position X,Y,Z --velocity X,Y,Z --mass M --spin-momentum L
-//     [--axial-inertia IA] [--gravity X,Y,Z] [--field face|linear|vertex|galerkin]
+//     [--axial-inertia IA] [--gravity X,Y,Z] [--field face|linear|vertex|galerkin|jet|exact]
+//     [--reference SURFACE] [--geometry mesh|smooth] [--jet-degree D]
 //     (--time T | --crossings N) [--boundary stop|reflect] [--sample-dt DT]
-//     [-o TRAJECTORY.csv] [--json]                                     (CLI.md)
-// The spinning disk walking across the mesh (MODEL.md section 6).
+//     [-o TRAJECTORY.csv] [--json]
+// The spinning disk walking across the mesh (docs/model.md, "The walk"), or with
+// --geometry smooth on the mesh's reconstructed surface (docs/model.md, "The
+// reconstructed surface").
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +25,10 @@
 #include "dynamics/walk.h"
 #include "geometry/field_model.h"
 #include "mesh/mesh_info.h"
+#include "reconstruction/reconstructed_surface.h"
+#include "reconstruction/smooth_walk.h"
+#include "reconstruction/surface_fields.h"
+#include "surfaces/surface.h"
 
 namespace gg::cli {
 namespace {
@@ -33,6 +40,7 @@ constexpr double kMaxStartDistanceInDiagonals = 10.0;
 struct SimulateArgs {
   MeshArgs mesh;
   std::string position, velocity, gravity, field = "face", boundary = "stop", output;
+  std::string reference, geometry = "mesh", jet_degree = "4";
   double mass = std::numeric_limits<double>::quiet_NaN();
   double spin_momentum = std::numeric_limits<double>::quiet_NaN();
   double axial_inertia = 1.0;
@@ -106,6 +114,83 @@ std::string short_number(double x) {
   return buf;
 }
 
+// --geometry smooth: the disk on the reconstructed surface (reconstruction/smooth_walk.h),
+// the same report as the mesh walk.
+int run_smooth(const SimulateArgs& a, const LoadedMesh& m, const Vec3& position, const Vec3& velocity,
+               const Vec3& gravity, const JetOptions& jets) {
+  const MeshInfo info = mesh_info(m.mesh);
+  const double diagonal = norm(info.bbox_max - info.bbox_min);
+  // A path of more than 1e5 bounding-box diagonals is refused (the smooth integrator runs
+  // at ~1e4-1e5 steps per second on S_h: about a minute per 1e3 diagonals).
+  const double path = *a.time * std::sqrt(norm2(velocity) + 2.0 * norm(gravity) * diagonal);
+  if (!(path <= 1e5 * diagonal))
+    throw InputError("--time " + short_number(*a.time) + " is a path of " + short_number(path / diagonal) +
+                     " bounding-box diagonals on the smooth surface, more than 1e5; choose a shorter --time");
+  if (a.sample_dt && *a.time / *a.sample_dt > 1e7)
+    throw InputError("--time / --sample-dt asks for more than 1e7 samples of the smooth path");
+  const ReconstructedSurface surface = ReconstructedSurface::build(m.mesh, jets);
+  const Vec3 near = surface.closest_point(position);
+  if (norm(near - position) > kMaxStartDistanceInDiagonals * diagonal)
+    throw InputError("--position " + a.position + " is " + short_number(norm(near - position)) +
+                     " from its closest point on the surface, more than " +
+                     short_number(kMaxStartDistanceInDiagonals) + " bounding-box diagonals");
+  SmoothWalkOptions o;
+  o.mass = a.mass;
+  o.spin_momentum = a.spin_momentum;
+  o.axial_inertia = a.axial_inertia;
+  o.gravity = gravity;
+  o.time = *a.time;
+  o.sample_dt = a.sample_dt ? *a.sample_dt : (a.output.empty() ? 0.0 : *a.time / 1000);
+  const SmoothWalkResult r = walk_smooth(surface, position, velocity, o);
+  if (!a.output.empty()) {
+    std::FILE* csv = std::fopen(a.output.c_str(), "w");
+    if (!csv) throw InputError(a.output + ": cannot open for writing");
+    std::fprintf(csv, "t,x,y,z,face,vx,vy,vz,psi,energy\n");
+    for (const SmoothWalkSample& s : r.samples)
+      std::fprintf(csv, "%.17g,%.17g,%.17g,%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.t, s.position.x,
+                   s.position.y, s.position.z, unsigned(s.face), s.velocity.x, s.velocity.y, s.velocity.z, s.psi,
+                   s.energy);
+    if (std::fclose(csv) != 0) throw InputError(a.output + ": write error");
+  }
+  const SmoothWalkSample& s0 = r.samples.front();
+  const SmoothWalkSample& f = r.samples.back();
+  nlohmann::json j = {
+      {"final",
+       {{"t", f.t}, {"position", to_json(f.position)}, {"velocity", to_json(f.velocity)}, {"face", f.face},
+        {"psi", f.psi}}},
+      {"crossings", r.crossings},
+      {"vertex_events", 0},
+      {"boundary_events", r.boundary_events},
+      {"stop_reason", r.stop_reason},
+      {"energy_initial", r.energy_initial},
+      {"energy_final", r.energy_final},
+      {"max_relative_energy_error", r.max_relative_energy_error},
+      {"start", {{"face", s0.face}, {"position", to_json(s0.position)}, {"velocity", to_json(s0.velocity)},
+                 {"distance_to_mesh", norm(near - position)}}},
+      {"holonomy", r.holonomy},
+      {"speed_initial", norm(s0.velocity)},
+      {"speed_final", norm(f.velocity)},
+      {"field", "reconstruction"},
+      {"geometry", "smooth"},
+      {"jet_degree", jets.degree},
+      {"jet_fallbacks", surface.jets().fallbacks},
+      {"boundary", "stop"},
+      {"steps", r.steps},
+  };
+  if (a.json) {
+    print_json(j);
+  } else {
+    std::printf("smooth walk on the reconstructed surface (jets of degree %d): stopped: %s at t = %.10g after "
+                "%lld steps, %llu face changes\n",
+                jets.degree, r.stop_reason.c_str(), f.t, r.steps, r.crossings);
+    std::printf("final position (%.10g, %.10g, %.10g) in face %u, psi %.10g\n", f.position.x, f.position.y,
+                f.position.z, unsigned(f.face), f.psi);
+    std::printf("energy %.12g -> %.12g, max relative error %.3g\n", r.energy_initial, r.energy_final,
+                r.max_relative_energy_error);
+  }
+  return 0;
+}
+
 // Refusal thresholds for runs nobody means (see run_simulate).
 constexpr double kMaxSamples = 1e8;
 constexpr double kMaxExpectedCrossings = 1e11;
@@ -119,6 +204,19 @@ int run_simulate(const SimulateArgs& a) {
   const Vec3 gravity = a.gravity.empty() ? Vec3{} : parse_vec3(a.gravity, "--gravity");
   const FieldModelKind kind = parse_field_model_kind(a.field);
   const BoundaryPolicy boundary = parse_boundary_policy(a.boundary);
+  const bool smooth = parse_geometry(a.geometry);
+  FieldSources sources;
+  sources.jets.degree = parse_jet_degree(a.jet_degree);
+  std::unique_ptr<Surface> reference;
+  if (!a.reference.empty()) reference = parse_surface(a.reference);
+  sources.reference = reference.get();
+  if (kind == FieldModelKind::exact && !reference)
+    throw UsageError("--field exact needs --reference SURFACE (the analytic surface the mesh approximates)");
+  if (smooth) {
+    if (a.crossings) throw UsageError("--geometry smooth walks for --time T (a smooth path has no face crossings to count to)");
+    if (boundary == BoundaryPolicy::reflect) throw UsageError("--geometry smooth stops at a boundary: --boundary reflect is for the mesh walk");
+    if (a.field != "face") throw UsageError("--geometry smooth feels the reconstructed surface's own K: --field is for the mesh walk");
+  }
   if (!(a.mass > 0) || !std::isfinite(a.mass)) throw InputError("--mass must be positive and finite");
   if (!std::isfinite(a.spin_momentum)) throw InputError("--spin-momentum must be finite");
   if (!(a.axial_inertia > 0) || !std::isfinite(a.axial_inertia))
@@ -143,8 +241,9 @@ int run_simulate(const SimulateArgs& a) {
   check_output_path(a.output, "-o");  // before reading the mesh and walking
 
   const LoadedMesh m = load_mesh_args(a.mesh);
+  if (smooth) return run_smooth(a, m, position, velocity, gravity, sources.jets);
   const MeshInfo info = mesh_info(m.mesh);
-  const FieldModel field = FieldModel::build(m.mesh, kind);
+  const FieldModel field = build_field_model(m.mesh, kind, sources);
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
   const WalkSurface surface = WalkSurface::build(m.mesh, field, disk, gravity);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
@@ -223,6 +322,7 @@ int run_simulate(const SimulateArgs& a) {
       {"speed_initial", speed0},
       {"speed_final", speed1},
       {"field", to_string(kind)},
+      {"geometry", "mesh"},
       {"boundary", to_string(boundary)},
   };
   if (a.json) {
@@ -259,7 +359,15 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--axial-inertia", args->axial_inertia,
                   "Axial moment of inertia I_a > 0 (default 1): sets the spin rate L / I_a of psi only");
   sub->add_option("--gravity", args->gravity, "Gravity vector X,Y,Z (potential -m g.x; default none)");
-  sub->add_option("--field", args->field, "Field model: face (default), linear, vertex, galerkin");
+  sub->add_option("--field", args->field,
+                  "Field model of the mesh walk (docs/model.md, \"Field models\"): face (default), linear, vertex, "
+                  "galerkin, jet (the reconstructed surface's K per face), exact (needs --reference)");
+  sub->add_option("--reference", args->reference,
+                  "Analytic surface the mesh approximates, e.g. sphere:R=1 (for --field exact)");
+  sub->add_option("--geometry", args->geometry,
+                  "mesh (default): the exact walk across the faces; smooth: the smooth disk on the mesh's "
+                  "reconstructed surface (docs/model.md, \"The reconstructed surface\"; needs --time)");
+  sub->add_option("--jet-degree", args->jet_degree, "Degree of the vertex jets of the reconstruction: 2, 3, 4 (default)");
   sub->add_option("--time", args->time, "Walk for this time T >= 0");
   sub->add_option("--crossings", args->crossings, "Walk for N face crossings");
   sub->add_option("--boundary", args->boundary, "At a boundary: stop (default) or reflect (specular)");

@@ -1,8 +1,9 @@
 // gyrogauss top --I1 A --I3 B --mass M --length L --gravity G --omega3 W --theta0 T0
-//     [--phidot0 P] [--thetadot0 Q] --time T --resolution N [--field face|linear|vertex|galerkin]
-//     [--samples-per-period S] [-o THETA_PHI.csv] [--plot PLOT.png] [--json]      (CLI.md)
-// Lagrange's top from a mesh (MODEL.md section 1): the disk on an icosphere against the
-// rigid-body integration and the classical quadrature.
+//     [--phidot0 P] [--thetadot0 Q] --time T --resolution N [--field F] [--geometry mesh|smooth]
+//     [--jet-degree D] [--samples-per-period S] [-o THETA_PHI.csv] [--plot PLOT.png] [--json]
+// Lagrange's top from a mesh (docs/model.md, "Lagrange's top"): the disk on an icosphere
+// (or on its reconstructed surface) against the rigid-body integration and the classical
+// quadrature.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "cli/common.h"
 #include "cli/plot.h"
 #include "core/error.h"
+#include "reconstruction/jets.h"
 #include "studies/top_study.h"
 #include "surfaces/surface.h"
 
@@ -27,7 +29,7 @@ struct TopArgs {
   double I1 = kNaN, I3 = kNaN, mass = kNaN, length = kNaN, gravity = kNaN, omega3 = kNaN, theta0 = kNaN;
   double phidot0 = 0.0, thetadot0 = 0.0, time = kNaN, samples_per_period = 400.0;
   int resolution = 5;
-  std::string field = "face", output, plot;
+  std::string field = "face", output, plot, geometry = "mesh", jet_degree = "4";
   bool json = false;
 };
 
@@ -75,6 +77,10 @@ int run_top(const TopArgs& a) {
   o.time = a.time;
   o.resolution = a.resolution;
   o.field = parse_field_model_kind(a.field);
+  o.smooth_geometry = parse_geometry(a.geometry);
+  o.jet_degree = parse_jet_degree(a.jet_degree);
+  if (o.smooth_geometry && a.field != "face")
+    throw UsageError("--geometry smooth feels the reconstructed surface's own K: --field is for the mesh walk");
   o.samples_per_period = a.samples_per_period;
   // Fail before the computation if the mesh level is impossible (a usage error, as for
   // generate) or an output cannot be written or the plot cannot be made.
@@ -95,7 +101,9 @@ int run_top(const TopArgs& a) {
     mesh["crossings"] = r.crossings;
     mesh["vertex_events"] = r.vertex_events;
     mesh["max_relative_energy_error"] = r.max_relative_energy_error;
-    mesh["field"] = a.field;
+    mesh["field"] = o.smooth_geometry ? "reconstruction" : a.field;
+    mesh["geometry"] = a.geometry;
+    if (o.smooth_geometry) mesh["steps"] = r.smooth_steps;
     mesh["resolution"] = a.resolution;
     nlohmann::json j = {
         {"mesh", mesh},
@@ -150,7 +158,13 @@ void add_top(CLI::App& app, Runner& run) {
   sub->add_option("--thetadot0", a->thetadot0, "Initial nutation rate (default 0)");
   sub->add_option("--time", a->time, "Simulated time T > 0 (at least two nutation periods)")->required();
   sub->add_option("--resolution", a->resolution, "Icosphere subdivision level")->required();
-  sub->add_option("--field", a->field, "Field model: face (default), linear, vertex, galerkin");
+  sub->add_option("--field", a->field,
+                  "Field model of the mesh walk: face (default), linear, vertex, galerkin, jet, exact (the sphere's "
+                  "own flux per face)");
+  sub->add_option("--geometry", a->geometry,
+                  "mesh (default): the exact walk on the icosphere; smooth: the smooth disk on its reconstructed "
+                  "surface (docs/model.md, \"The reconstructed surface\")");
+  sub->add_option("--jet-degree", a->jet_degree, "Degree of the reconstruction's jets: 2, 3 or 4 (default)");
   sub->add_option("--samples-per-period", a->samples_per_period,
                   "Samples of the paths per nutation period (default 400, >= 8)");
   sub->add_option("-o,--output", a->output, "CSV source,t,theta,phi for mesh, rigid_body and quadrature");

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -109,6 +110,39 @@ void check_output_path(const std::string& path, const std::string& option) {
     throw InputError(option + " " + path + ": cannot write: " + dir.string() + " is not a directory");
   if (::access(dir.c_str(), W_OK) != 0)
     throw InputError(option + " " + path + ": cannot write: the directory " + dir.string() + " is not writable");
+}
+
+bool names_mesh_file(const std::string& positional) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(positional, ec);
+}
+
+std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface) {
+  std::vector<FieldModelKind> kinds;
+  if (text == "all") {
+    kinds = parse_field_model_kinds("all");
+    kinds.push_back(FieldModelKind::jet);
+    if (analytic_surface) kinds.push_back(FieldModelKind::exact);
+    return kinds;
+  }
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    const FieldModelKind k = parse_field_model_kind(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (k == FieldModelKind::exact && !analytic_surface)
+      throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "
+                       "reconstruction, whose field model is jet");
+    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return kinds;
+}
+
+bool parse_geometry(const std::string& name) {
+  if (name == "mesh") return false;
+  if (name == "smooth") return true;
+  throw UsageError("unknown --geometry '" + name + "' (expected mesh or smooth)");
 }
 
 nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/vec.h"
+#include "geometry/field_model.h"
 #include "mesh/load.h"
 
 namespace gg::cli {
@@ -41,6 +42,17 @@ CLI::Option* add_seed_option(CLI::App* sub, unsigned long long& seed, const std:
 // cannot be created there: its directory does not exist or is not writable, or the path
 // is a directory. Empty path: nothing to check. Does not create the file.
 void check_output_path(const std::string& path, const std::string& option);
+
+// compare / converge: a positional that names an existing file is a mesh (CLI contract).
+bool names_mesh_file(const std::string& positional);
+
+// --field of compare and converge: one model, a comma-separated list, or "all" (face,
+// linear, vertex, galerkin, jet, and exact where there is an analytic surface). exact
+// without one is a UsageError.
+std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
+
+// --geometry mesh|smooth: true for smooth (the reconstructed surface), UsageError otherwise.
+bool parse_geometry(const std::string& name);
 
 nlohmann::json to_json(const Vec3& v);
 

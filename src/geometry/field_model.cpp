@@ -65,8 +65,12 @@ FieldModelKind parse_field_model_kind(const std::string& name) {
   if (name == "linear") return FieldModelKind::linear;
   if (name == "vertex") return FieldModelKind::vertex;
   if (name == "galerkin") return FieldModelKind::galerkin;
-  throw UsageError("unknown field model '" + name + "' (expected face, linear, vertex or galerkin)");
+  if (name == "jet") return FieldModelKind::jet;
+  if (name == "exact") return FieldModelKind::exact;
+  throw UsageError("unknown field model '" + name + "' (expected face, linear, vertex, galerkin, jet or exact)");
 }
+
+bool needs_surface(FieldModelKind kind) { return kind == FieldModelKind::jet || kind == FieldModelKind::exact; }
 
 const char* to_string(FieldModelKind kind) {
   switch (kind) {
@@ -74,6 +78,8 @@ const char* to_string(FieldModelKind kind) {
     case FieldModelKind::linear: return "linear";
     case FieldModelKind::vertex: return "vertex";
     case FieldModelKind::galerkin: return "galerkin";
+    case FieldModelKind::jet: return "jet";
+    case FieldModelKind::exact: return "exact";
   }
   return "face";
 }
@@ -91,7 +97,42 @@ std::vector<double> apply_p1_mass_matrix(const HalfedgeMesh& mesh, std::span<con
   return y;
 }
 
+FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux) {
+  const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
+  if (flux.size() != nf) throw InputError("field model: one flux per face expected");
+  FieldModel fm;
+  fm.kind_ = kind;
+  fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
+  fm.vertex_measure_.assign(nv, 0.0);
+  fm.vertex_values_.assign(nv, 0.0);
+  std::vector<double> vertex_area(nv, 0.0);
+  const auto pos = mesh.positions();
+  for (Index f = 0; f < nf; ++f) {
+    if (!std::isfinite(flux[f])) throw InputError("field model " + std::string(to_string(kind)) + ": face " +
+                                                  std::to_string(f) + " has a non-finite flux");
+    const Triangle& t = mesh.triangle(f);
+    const double a = 0.5 * norm(cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]));
+    const double b = a > 0 ? flux[f] / a : 0.0;
+    double* c = fm.corner_values_.data() + 3 * std::size_t(f);
+    c[0] = c[1] = c[2] = b;
+    for (int i = 0; i < 3; ++i) {
+      fm.vertex_measure_[t[i]] += flux[f] / 3;
+      fm.vertex_values_[t[i]] += a * b;
+      vertex_area[t[i]] += a;
+    }
+  }
+  for (Index v = 0; v < nv; ++v)
+    if (vertex_area[v] > 0) fm.vertex_values_[v] /= vertex_area[v];
+  fm.face_flux_ = std::move(flux);
+  fm.total_flux_ = compensated_total(fm.face_flux_);
+  fm.total_vertex_measure_ = compensated_total(fm.vertex_measure_);
+  return fm;
+}
+
 FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
+  if (needs_surface(kind))
+    throw InputError(std::string("field model ") + to_string(kind) +
+                     " is built from a surface (the reconstruction or --reference), not from the mesh alone");
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   FieldModel fm;
   fm.kind_ = kind;

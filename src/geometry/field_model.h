@@ -9,13 +9,21 @@
 //   vertex    zero (all curvature concentrated at vertices)
 //   galerkin  piecewise-linear k solving M k = mu, M the consistent P1 mass matrix,
 //             mu the vertex measure below (the L2 projection of the vertex measure)
+//   jet       B_f = (integral of the reconstructed surface's K over the patch of f) / A_f,
+//             constant in the face (reconstruction/surface_fields.h builds it)
+//   exact     B_f = (integral of an analytic surface's K over the projection of f) / A_f,
+//             constant in the face: the control that separates field error from
+//             geometry error (reconstruction/surface_fields.h builds it)
 //
 // K_v is always the barycentric density (MODEL.md section 4), so the flux is exact:
 // the vertex measure is mu_v = Theta_v at interior vertices and mu_v = K_v A_v at
 // boundary vertices (K_v extrapolated from the interior, section 3), and for face,
 // linear and galerkin
 //     sum_f Phi_f = sum_v mu_v = sum_interior Theta_v + sum_boundary K_v A_v,
-// which on a closed mesh is sum_v Theta_v = 2 pi chi. For vertex, sum_f Phi_f = 0.
+// which on a closed mesh is sum_v Theta_v = 2 pi chi. For vertex, sum_f Phi_f = 0. For jet
+// and exact the fluxes come from the surface; their vertex measure is each face's flux
+// handed in thirds to its corners (so both totals agree), their vertex values the
+// area-weighted mean of B_f over the faces at the vertex.
 #pragma once
 
 #include <span>
@@ -26,11 +34,15 @@
 
 namespace gg {
 
-enum class FieldModelKind { face, linear, vertex, galerkin };
+enum class FieldModelKind { face, linear, vertex, galerkin, jet, exact };
 
-// "face" | "linear" | "vertex" | "galerkin"; anything else is a UsageError.
+// "face" | "linear" | "vertex" | "galerkin" | "jet" | "exact"; anything else is a UsageError.
 FieldModelKind parse_field_model_kind(const std::string& name);
-// As parse_field_model_kind, and "all" for the four models in the order above.
+// True for jet and exact: built from a surface (reconstruction/surface_fields.h), not from
+// the mesh alone.
+bool needs_surface(FieldModelKind kind);
+// As parse_field_model_kind, and "all" for the four mesh models face, linear, vertex,
+// galerkin (a study that has the surfaces adds jet and exact itself).
 std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name);
 const char* to_string(FieldModelKind kind);
 
@@ -39,13 +51,19 @@ class FieldModel {
   FieldModel() = default;
 
   // Computes the barycentric curvature of the mesh and the model's field. galerkin
-  // throws InputError if the mass matrix cannot be factorised.
+  // throws InputError if the mass matrix cannot be factorised; jet and exact throw
+  // InputError (they need a surface: from_face_flux).
   static FieldModel build(const HalfedgeMesh& mesh, FieldModelKind kind);
+  // A field constant in each face, B_f = flux[f] / A_f (jet, exact). Throws InputError for
+  // a flux array of the wrong size or a non-finite flux.
+  static FieldModel from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux);
 
   FieldModelKind kind() const { return kind_; }
   // True for face and vertex: the field is one value per face (the in-face motion is a
   // circular arc, MODEL.md section 4).
-  bool constant_in_face() const { return kind_ == FieldModelKind::face || kind_ == FieldModelKind::vertex; }
+  bool constant_in_face() const {
+    return kind_ != FieldModelKind::linear && kind_ != FieldModelKind::galerkin;
+  }
 
   // --- hot-loop lookups --------------------------------------------------------------
   // The three corner values of face f.

@@ -13,6 +13,34 @@ namespace gg {
 
 namespace odeint = boost::numeric::odeint;
 
+namespace {
+
+using State = std::array<double, 7>;  // x, v, chi
+
+// Odeint's error checker (the same weighting), optionally blind to chi: chi is the angle
+// of the velocity, singular where the speed passes through zero (a cusped top), and
+// nothing else depends on it.
+class ErrorChecker : public odeint::default_error_checker<double, odeint::array_algebra, odeint::default_operations> {
+  using Base = odeint::default_error_checker<double, odeint::array_algebra, odeint::default_operations>;
+
+ public:
+  ErrorChecker(double eps_abs = 1e-6, double eps_rel = 1e-6, bool control_chi = true)
+      : Base(eps_abs, eps_rel, 1, 1), control_chi_(control_chi) {}
+  template <class St, class Deriv, class Err, class Time>
+  double error(odeint::array_algebra& algebra, const St& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    const double e = Base::error(algebra, x_old, dxdt_old, x_err, dt);
+    if (control_chi_) return e;
+    double m = 0;
+    for (std::size_t i = 0; i + 1 < x_err.size(); ++i) m = std::max(m, std::abs(x_err[i]));
+    return m;
+  }
+
+ private:
+  bool control_chi_;
+};
+
+}  // namespace
+
 SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& x, const Vec3& v,
                                             const SmoothDiskOptions& o) {
   const Vec3 q = surface.closest_point(x);
@@ -46,7 +74,6 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
   if (!(norm(v0) > 0)) throw InputError("smooth disk: the start velocity has no tangent part");
   const double speed2_0 = norm2(v0);
 
-  using State = std::array<double, 7>;  // x, v, chi
   auto pack = [](const Vec3& x, const Vec3& v, double chi) {
     return State{x.x, x.y, x.z, v.x, v.y, v.z, chi};
   };
@@ -78,7 +105,9 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
   emit(0.0);
   if (T == 0) return out;
 
-  auto stepper = odeint::make_controlled(o.abs_tolerance, o.rel_tolerance, odeint::runge_kutta_dopri5<State>());
+  odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, ErrorChecker> stepper(
+      ErrorChecker(o.abs_tolerance, o.rel_tolerance, o.control_holonomy_error));
+  odeint::runge_kutta_dopri5<State> plain;
   double t = 0;
   double dt = std::min(o.initial_dt, T);
   const double sample_dt = o.sample_dt > 0 ? o.sample_dt : T;
@@ -90,6 +119,8 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
     if (T - t_next <= 1e-12 * T) t_next = T;  // k dt = T up to rounding: one last sample, at T
     while (t < t_next) {
       const bool landing = t + dt >= t_next;
+      const State before = s;
+      const double t_before = t;
       double h = landing ? t_next - t : dt;
       long long rejects = 0;
       for (;;) {
@@ -110,7 +141,30 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
                            " (a singular point of the surface?)");
       }
       ++out.steps;
+      if (surface.beyond_boundary(Vec3{s[0], s[1], s[2]})) {
+        // Back to the start of the step, then bisect its length with plain steps.
+        double lo = 0, hi = t - t_before;
+        State good = before;
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * (t - t_before); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          State trial = before;
+          plain.do_step(rhs, trial, t_before, mid);
+          if (surface.beyond_boundary(Vec3{trial[0], trial[1], trial[2]})) {
+            hi = mid;
+          } else {
+            lo = mid;
+            good = trial;
+          }
+        }
+        s = good;
+        t = t_before + lo;
+        project(s);
+        emit(t);
+        out.stopped_at_boundary = true;
+        return out;
+      }
       project(s);
+      if (o.on_step) o.on_step(t, Vec3{s[0], s[1], s[2]}, Vec3{s[3], s[4], s[5]});
     }
     emit(t);
     ++k;

@@ -10,7 +10,11 @@
 // closest_point(x), so the field extends off the surface along its normals.
 //
 // A patch (plane, cylinder, saddle, cone, catenoid) is integrated on the whole surface
-// it is cut from; leaving the patch is not an event. The cone's apex is singular.
+// it is cut from; leaving the patch is not an event. The cone's apex is singular. A
+// surface that ends (the reconstructed surface of a mesh with boundary:
+// Surface::beyond_boundary) stops the path where it reaches the edge: the step that
+// crossed is bisected (fixed Dormand-Prince steps from its start) to the last time still
+// on the surface, within 1e-12 of the step, and SmoothTrajectory::stopped_at_boundary is set.
 //
 // Spin holonomy (comparable with the walk's, see studies/compare.h): the angle chi from
 // the velocity direction to the parallel-transported marked radius of the disk, minus
@@ -19,6 +23,7 @@
 // geodesic curvature of the path times -|v|). It is the 7th component of the ODE.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "core/vec.h"
@@ -36,11 +41,17 @@ struct SmoothDiskOptions {
   double abs_tolerance = 1e-12;
   double rel_tolerance = 1e-12;
   double initial_dt = 1e-3;
+  // false: chi is left out of the error control (it is then only as accurate as the steps
+  // the path needs). Needed where the speed passes through zero (a cusped top): the
+  // velocity's direction, and so chi, turns by pi in no time there.
+  bool control_holonomy_error = true;
   // > 0: a sample at every multiple of sample_dt in [0, T], and at T. The stepper lands
   // exactly on each sample time (steps clamped to it), so samples carry the full
   // accuracy of the stepper (no interpolation error of a dense-output polynomial).
   double sample_dt = 0.0;
   bool project = true;      // project onto the surface after each accepted step
+  // Called after every accepted (and projected) step with (t, x, v); may be empty.
+  std::function<void(double, const Vec3&, const Vec3&)> on_step;
   bool keep_energy = true;  // rescale |v| to sqrt(|v0|^2 + 2 g . (x - x0)) when projecting
 };
 
@@ -51,7 +62,8 @@ struct SmoothSample {
 };
 
 struct SmoothTrajectory {
-  std::vector<SmoothSample> samples;  // t = 0 first, T last
+  std::vector<SmoothSample> samples;  // t = 0 first, T (or the boundary stop) last
+  bool stopped_at_boundary = false;
   long long steps = 0;                // accepted steps
   long long rejected_steps = 0;
 };

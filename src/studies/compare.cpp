@@ -12,6 +12,8 @@
 #include "core/error.h"
 #include "dynamics/locate.h"
 #include "dynamics/walk.h"
+#include "reconstruction/reconstructed_surface.h"
+#include "reconstruction/surface_fields.h"
 #include "smooth/surface_integrator.h"
 
 namespace gg {
@@ -34,41 +36,19 @@ void default_start(const Surface& surface, double speed, Vec3& position, Vec3& v
   velocity = speed * normalized(std::cos(0.3) * eu + std::sin(0.3) * ev);
 }
 
+void default_start_on_mesh(const HalfedgeMesh& mesh, const Surface& surface, double speed, Vec3& position,
+                           Vec3& velocity) {
+  if (mesh.num_faces() == 0) throw InputError("the mesh has no faces");
+  const Index f = Index(std::floor(0.6 * (std::sqrt(5.0) - 1) / 2 * mesh.num_faces()));
+  const Triangle& t = mesh.triangle(f);
+  const Vec3 p0 = mesh.position(t[0]), e1 = mesh.position(t[1]) - p0, e2 = mesh.position(t[2]) - p0;
+  position = surface.closest_point(p0 + 0.29 * e1 + 0.33 * e2);
+  const Vec3 n = surface.normal(position);
+  const Vec3 ex = normalized(e1 - dot(e1, n) * n), ey = cross(n, ex);
+  velocity = speed * normalized(std::cos(0.3) * ex + std::sin(0.3) * ey);
+}
+
 namespace {
-
-// The 7-point degree-5 rule on the triangle (Radon 1948; Dunavant 1985, degree 5):
-// barycentric points and weights summing to 1.
-struct TriangleRule {
-  std::array<std::array<double, 3>, 7> point;
-  std::array<double, 7> weight;
-};
-const TriangleRule& degree5_rule() {
-  static const TriangleRule rule = [] {
-    const double s = std::sqrt(15.0);
-    const double a1 = (6 - s) / 21, b1 = (9 + 2 * s) / 21, w1 = (155 - s) / 1200;
-    const double a2 = (6 + s) / 21, b2 = (9 - 2 * s) / 21, w2 = (155 + s) / 1200;
-    TriangleRule r;
-    r.point = {{{1.0 / 3, 1.0 / 3, 1.0 / 3},
-                {a1, a1, b1}, {a1, b1, a1}, {b1, a1, a1},
-                {a2, a2, b2}, {a2, b2, a2}, {b2, a2, a2}}};
-    r.weight = {9.0 / 40, w1, w1, w1, w2, w2, w2};
-    return r;
-  }();
-  return rule;
-}
-
-// K(X) times the area element of the projection at x = p0 + b1 e1 + b2 e2.
-double projected_curvature_density(const Surface& surface, const Vec3& x, const Vec3& e1xe2) {
-  const Vec3 X = surface.closest_point(x);
-  const Vec3 n = surface.normal(X);
-  const double d = dot(x - X, n);
-  Vec3 t1 = std::abs(n.x) < 0.8 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  t1 = normalized(t1 - dot(t1, n) * n);
-  const Vec3 t2 = cross(n, t1);
-  const double trace = surface.second_fundamental_form(X, t1) + surface.second_fundamental_form(X, t2);
-  const double K = surface.gaussian_curvature(X);
-  return K * std::abs(dot(e1xe2, n)) / (1 + d * trace + d * d * K);
-}
 
 double wrap_pi(double a) { return std::remainder(a, 2 * pi); }
 
@@ -111,33 +91,6 @@ class CompareSink final : public WalkSampleSink {
 
 }  // namespace
 
-double exact_face_flux(const Surface& surface, const Vec3& p0, const Vec3& p1, const Vec3& p2, int levels) {
-  if (levels < 0 || levels > 8) throw InputError("flux quadrature levels must be in 0..8");
-  const TriangleRule& rule = degree5_rule();
-  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const Vec3 e1xe2 = cross(e1, e2);
-  const int n = 1 << levels;
-  const double inv_n = 1.0 / n;
-  double sum = 0;
-  auto sub_triangle = [&](double u0, double v0, double u1, double v1, double u2, double v2) {
-    double s = 0;
-    for (int q = 0; q < 7; ++q) {
-      const auto& l = rule.point[q];
-      const double b1 = l[0] * u0 + l[1] * u1 + l[2] * u2, b2 = l[0] * v0 + l[1] * v1 + l[2] * v2;
-      s += rule.weight[q] * projected_curvature_density(surface, p0 + b1 * e1 + b2 * e2, e1xe2);
-    }
-    sum += s;
-  };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; i + j < n; ++j) {
-      const double u = i * inv_n, v = j * inv_n;
-      sub_triangle(u, v, u + inv_n, v, u, v + inv_n);
-      if (i + j < n - 1) sub_triangle(u + inv_n, v, u + inv_n, v + inv_n, u, v + inv_n);
-    }
-  // Each sub-triangle has area 1 / (2 n^2) in the (b1, b2) domain.
-  return sum * 0.5 * inv_n * inv_n;
-}
-
 // Longest path compare_with_surface accepts, in bounding-box diagonals of the mesh.
 constexpr double kMaxPathInDiagonals = 1e5;
 
@@ -160,6 +113,8 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
                        surface.spec());
   }
 
+  const auto* reconstruction = dynamic_cast<const ReconstructedSurface*>(&surface);
+  if (reconstruction && reconstruction->num_faces() != mesh.num_faces()) reconstruction = nullptr;  // of another mesh
   CompareResult r;
   r.surface = surface.spec();
   r.vertices = mesh.num_vertices();
@@ -184,7 +139,10 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
     v0 = v0 * (norm(o.velocity) / norm(v0));
   } else {
     if (!(o.speed > 0) || !std::isfinite(o.speed)) throw InputError("--speed must be positive and finite");
-    default_start(surface, o.speed, x0, v0);
+    if (surface.has_parametrisation())
+      default_start(surface, o.speed, x0, v0);
+    else
+      default_start_on_mesh(mesh, surface, o.speed, x0, v0);
   }
   r.start_position = x0;
   r.start_velocity = v0;
@@ -254,7 +212,14 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   for (const FieldModelKind kind : o.fields) {
     FieldComparison c;
     c.kind = kind;
-    const FieldModel field = FieldModel::build(mesh, kind);
+    FieldSources sources;
+    sources.reconstruction = reconstruction;
+    sources.jets.degree = o.jet_degree;
+    sources.reference = reconstruction ? nullptr : &surface;
+    if (kind == FieldModelKind::exact && reconstruction)
+      throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "
+                       "reconstruction, whose field model is jet");
+    const FieldModel field = build_field_model(mesh, kind, sources);
     double force_sq = 0, density_sq = 0;
     for (Index f = 0; f < mesh.num_faces(); ++f) {
       const double e = force_scale * std::abs(field.field_at(f, bary[f][0], bary[f][1]) - K_exact[f]);

@@ -20,6 +20,7 @@
 #include "core/vec.h"
 #include "geometry/field_model.h"
 #include "mesh/halfedge_mesh.h"
+#include "surfaces/face_flux.h"
 #include "surfaces/surface.h"
 
 namespace gg {
@@ -46,6 +47,7 @@ struct CompareOptions {
   // degree-5 rule per face.
   int flux_quadrature_levels = 2;
   bool keep_trajectories = false;  // fill FieldComparison::mesh_path / smooth_path
+  int jet_degree = 4;              // of the jets behind the jet field model
 };
 
 struct PathPoint {
@@ -83,18 +85,16 @@ struct CompareResult {
 // (irrational fractions: never a vertex of a structured grid), heading
 // 0.3 rad from the u-direction towards the v-direction (a generic point, no symmetry).
 void default_start(const Surface& surface, double speed, Vec3& position, Vec3& velocity);
+// The default start of a surface without a parametrisation (the reconstruction of a mesh
+// file): the point of face floor(0.3708 F) at barycentric (0.29, 0.33), projected onto
+// the surface, heading 0.3 rad from that face's first edge towards n x edge.
+void default_start_on_mesh(const HalfedgeMesh& mesh, const Surface& surface, double speed, Vec3& position,
+                           Vec3& velocity);
 
-// Exact integral of K over the projection (closest_point) of the triangle (p0, p1, p2)
-// onto the surface: over the barycentric domain, K(X) times the area element
-// |(e1 x e2) . n| / det(I + d S) of the projection X = closest(x), x = X + d n
-// (dx = (I + d S) dX), det(I + d S) = 1 + d tr S + d^2 K; the 7-point degree-5 rule on
-// 4^levels sub-triangles. Accuracy at levels = 2, measured on icospheres against
-// Girard's spherical excess (tests/test_compare.cpp): relative error per face 1e-7
-// (regular) / 9e-7 (irregular) on the 20 faces of a level-0 icosphere, 7e-9 / 2.4e-8 at
-// level 1, 3e-12 / 3e-11 at level 3: it falls like h^5 to h^6 (the rule's degree).
-double exact_face_flux(const Surface& surface, const Vec3& p0, const Vec3& p1, const Vec3& p2, int levels);
 
-// Everything above for mesh (which must approximate surface: every vertex on it).
+// Everything above for mesh (which must approximate surface: every vertex on it). The
+// surface may be the mesh's own reconstruction (reconstruction/reconstructed_surface.h):
+// the jet field then uses it, and exact is refused (it needs an analytic surface).
 // Throws InputError for bad parameters (non-positive mass, time, ...).
 CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& mesh, const CompareOptions& options);
 

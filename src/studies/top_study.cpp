@@ -11,6 +11,8 @@
 #include "dynamics/locate.h"
 #include "dynamics/walk.h"
 #include "mesh/load.h"
+#include "reconstruction/smooth_walk.h"
+#include "reconstruction/surface_fields.h"
 #include "surfaces/surface.h"
 
 namespace gg {
@@ -123,9 +125,6 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
   g.resolution = o.resolution;
   const LoadedMesh m = load_soup(generate_mesh(*surface, g), {}, spec);
   r.faces = m.mesh.num_faces();
-  const FieldModel field = FieldModel::build(m.mesh, o.field);
-  const DiskParameters disk{r.disk.mass, r.disk.spin_momentum, r.disk.axial_inertia};
-  const WalkSurface walk_surface = WalkSurface::build(m.mesh, field, disk, Vec3{0, 0, -o.top.gravity});
   Vec3 v0 = r.disk.velocity;
   if (!(norm(v0) > 0.0)) {
     // A top released at rest (cusps) gives the disk zero velocity, which the walk refuses.
@@ -136,6 +135,35 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
     r.start_speed_offset = 1e-9 * std::sqrt(std::max(o.top.gravity, 1e-300) * r.disk.radius);
     v0 = r.start_speed_offset * e_theta;
   }
+  if (o.smooth_geometry) {
+    const ReconstructedSurface S = ReconstructedSurface::build(m.mesh, {o.jet_degree});
+    SmoothWalkOptions so;
+    so.mass = r.disk.mass;
+    so.spin_momentum = r.disk.spin_momentum;
+    so.axial_inertia = r.disk.axial_inertia;
+    so.gravity = Vec3{0, 0, -o.top.gravity};
+    so.time = o.time;
+    so.sample_dt = r.sample_dt;
+    so.control_psi_error = false;  // psi is not reported; the speed of a cusped top passes through 0
+    const SmoothWalkResult w = walk_smooth(S, r.disk.position, v0, so);
+    for (const SmoothWalkSample& s : w.samples) {
+      r.mesh_track.t.push_back(s.t);
+      r.mesh_track.theta.push_back(angle_between(s.position, Vec3{0, 0, 1}));
+      r.mesh_track.phi.push_back(std::atan2(s.position.y, s.position.x));
+    }
+    r.crossings = w.crossings;
+    r.smooth_steps = w.steps;
+    r.stop_reason = w.stop_reason;
+    r.mesh_final_position = w.samples.back().position;
+    r.max_relative_energy_error = w.max_relative_energy_error;
+    r.mesh = top_motion_from_samples(r.mesh_track.t, r.mesh_track.theta, r.mesh_track.phi).summary;
+    unwrap(r.mesh_track.phi);
+    return r;
+  }
+  const FieldModel field = build_field_model(m.mesh, o.field, {.reconstruction = nullptr, .jets = {o.jet_degree},
+                                                               .reference = surface.get()});
+  const DiskParameters disk{r.disk.mass, r.disk.spin_momentum, r.disk.axial_inertia};
+  const WalkSurface walk_surface = WalkSurface::build(m.mesh, field, disk, Vec3{0, 0, -o.top.gravity});
   const WalkState start = start_state(walk_surface, r.disk.position, v0);
   WalkLimits limits;
   limits.max_time = o.time;

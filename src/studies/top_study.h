@@ -20,6 +20,11 @@ struct TopStudyOptions {
   double time = 0.0;        // simulated time T (> 0)
   int resolution = 5;       // icosphere level
   FieldModelKind field = FieldModelKind::face;
+  // false: the exact walk on the icosphere mesh; true: the smooth disk on the mesh's
+  // reconstructed surface (reconstruction/smooth_walk.h, jets of jet_degree). The "mesh"
+  // summary and track then describe that smooth walk.
+  bool smooth_geometry = false;
+  int jet_degree = 4;
   double samples_per_period = 400.0;  // sample_dt = nutation period (quadrature) / this
 };
 
@@ -35,6 +40,7 @@ struct TopStudyResult {
   TopTrack rigid_body_track, mesh_track, quadrature_track;
   Vec3 mesh_final_position;  // the disk centre at the end of the walk
   std::uint64_t faces = 0, crossings = 0, vertex_events = 0;
+  long long smooth_steps = 0;  // --geometry smooth: accepted integrator steps
   std::string stop_reason;
   double sample_dt = 0.0;
   double start_speed_offset = 0.0;  // > 0: the speed given to a start at rest (see .cpp)

@@ -73,6 +73,17 @@ class Surface {
   virtual Vec3 point_dv(double u, double v) const = 0;
   // normalize(point_du x point_dv); equals normal(point(u, v)) where regular.
   Vec3 parametric_normal(double u, double v) const;
+  // False for a surface without a global parametrisation (the reconstructed surface of a
+  // mesh, reconstruction/reconstructed_surface.h): domain() and point*() then throw.
+  virtual bool has_parametrisation() const { return true; }
+
+  // True if p lies past the edge of the surface: its closest point is on the boundary and
+  // p is outside. Analytic patches are integrated on the whole surface they are cut from,
+  // so for them never; the reconstructed surface of a mesh with boundary ends there.
+  virtual bool beyond_boundary(const Vec3& p) const {
+    (void)p;
+    return false;
+  }
 };
 
 // Throws UsageError for unknown names, unknown keys or invalid values (e.g. R <= 0).
