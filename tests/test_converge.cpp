@@ -207,12 +207,14 @@ TEST(CliConverge, JsonHasLevelsOrdersAndOneEntryPerModel) {
   ASSERT_EQ(j["levels"].size(), 3u);
   for (const auto& L : j["levels"]) {
     for (const char* key : {"h", "faces", "error", "errors", "observed_orders"}) EXPECT_TRUE(L.contains(key)) << key;
-    EXPECT_EQ(L["errors"].size(), 4u);
+    EXPECT_EQ(L["errors"].size(), 6u);  // all: the four mesh models, jet and exact
   }
   EXPECT_TRUE(j["levels"][0]["observed_order"].is_null());
   EXPECT_TRUE(j["levels"][1]["observed_order"].is_number());
   EXPECT_TRUE(j["observed_order"].is_number());
-  ASSERT_EQ(j["models"].size(), 4u);
+  ASSERT_EQ(j["models"].size(), 6u);
+  EXPECT_EQ(j["models"][4]["field"], "jet");
+  EXPECT_EQ(j["models"][5]["field"], "exact");
   for (const auto& m : j["models"]) {
     EXPECT_TRUE(m.contains("field"));
     EXPECT_TRUE(m.contains("observed_order"));

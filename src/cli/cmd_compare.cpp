@@ -147,6 +147,12 @@ int run_compare(const CompareArgs& a) {
   }
   const Surface& surface = analytic ? *analytic : static_cast<const Surface&>(*reconstruction);
   const CompareResult r = compare_with_surface(surface, m.mesh, o);
+  if (r.folded_faces > 0)
+    std::fprintf(stderr,
+                 "warning: the reconstructed surface turns against the mesh at %zu face(s) (first: %u): the mesh "
+                 "is too coarse there for its curvature (radius of curvature below the edge length); paths through "
+                 "them are not reliable\n",
+                 r.folded_faces, unsigned(r.first_folded_face));
 
   if (!a.plot.empty()) write_plot(a, script, surface, m.mesh, r);
   if (!a.output.empty()) {
@@ -176,6 +182,7 @@ int run_compare(const CompareArgs& a) {
                         {"start", {{"position", to_json(r.start_position)}, {"velocity", to_json(r.start_velocity)}}},
                         {"exact_total_flux", r.exact_total_flux},
                         {"smooth_steps", r.smooth_steps},
+                        {"folded_faces", r.folded_faces},
                         {"fields", nlohmann::json::array()}};
     for (const FieldComparison& c : r.fields) j["fields"].push_back(field_json(c));
     print_json(j);

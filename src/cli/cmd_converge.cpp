@@ -1,8 +1,8 @@
-// gyrogauss converge SURFACE --levels K [--start-level J] [--irregular] [--seed S]
-//     [--quantity pointwise|weak|force|trajectory|holonomy] [--field face|linear|vertex|galerkin|all]
-//     [--time T] [--mass M] [--spin-momentum L] [--speed V | --position X,Y,Z --velocity X,Y,Z]
-//     [-o TABLE.csv] [--plot PLOT.png] [--json]
-// A refinement study of one error quantity (MODEL.md section 8; studies/converge.h).
+// gyrogauss converge (SURFACE | MESH) --levels K [--start-level J] [--irregular] [--seed S]
+//     [--quantity pointwise|weak|force|trajectory|holonomy] [--field F|all] [--geometry mesh|smooth]
+//     [--jet-degree D] [--time T] [--mass M] [--spin-momentum L]
+//     [--speed V | --position X,Y,Z --velocity X,Y,Z] [-o TABLE.csv] [--plot PLOT.png] [--json]
+// A refinement study of one error quantity (docs/validation.md; studies/converge.h).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +20,7 @@
 #include "cli/common.h"
 #include "cli/plot.h"
 #include "core/error.h"
+#include "reconstruction/jets.h"
 #include "studies/converge.h"
 #include "surfaces/surface.h"
 
@@ -29,6 +30,8 @@ namespace {
 
 struct ConvergeArgs {
   std::string surface, quantity = "trajectory", field = "face", output, plot, position, velocity;
+  std::string geometry = "mesh", jet_degree = "4";
+  MeshArgs mesh;
   int levels = 0, start_level = -1;
   bool irregular = false, json = false;
   unsigned long long seed = 1;
@@ -57,10 +60,19 @@ void write_csv(const std::string& path, const ConvergeResult& r) {
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 int run_converge(const ConvergeArgs& a) {
-  const std::unique_ptr<Surface> surface = parse_surface(a.surface);  // usage errors first
+  // Usage errors first. A positional naming an existing file is a mesh: its levels are
+  // subdivisions placed on its reconstructed surface, which is the reference.
+  const bool mesh_file = names_mesh_file(a.surface);
+  std::unique_ptr<Surface> surface;
+  if (!mesh_file) surface = parse_surface(a.surface);
+  else if (a.irregular) throw UsageError("--irregular is for a surface spec, not for the mesh file " + a.surface);
   ConvergeOptions o;
   o.quantity = parse_converge_quantity(a.quantity);
-  o.fields = parse_field_model_kinds(a.field);
+  o.fields = parse_field_list(a.field, !mesh_file);
+  o.smooth_geometry = parse_geometry(a.geometry);
+  o.jet_degree = parse_jet_degree(a.jet_degree);
+  if (o.smooth_geometry && a.field != "face")
+    throw UsageError("--geometry smooth studies the reconstruction itself: --field is for the mesh geometry");
   o.levels = a.levels;
   // The library reads a negative start_level as "the default"; a negative value given on
   // the command line is a mistake, not a request for the default.
@@ -78,7 +90,7 @@ int run_converge(const ConvergeArgs& a) {
   o.mass = a.mass;
   o.spin_momentum = a.spin_momentum;
   o.speed = a.speed;
-  converge_resolutions(*surface, o);  // level checks before any work
+  if (surface) converge_resolutions(*surface, o);  // level checks before any work
   std::filesystem::path script;
   check_output_path(a.output, "-o");
   check_output_path(a.plot, "--plot");
@@ -88,14 +100,24 @@ int run_converge(const ConvergeArgs& a) {
       std::fprintf(stderr, "\rconverge: level %d/%d (%zu faces)...   ", k + 1, n, faces);
       std::fflush(stderr);
     };
-  const ConvergeResult r = run_convergence_study(*surface, o);
+  ConvergeResult r;
+  if (mesh_file) {
+    MeshArgs ma = a.mesh;
+    ma.path = a.surface;
+    const LoadedMesh m = load_mesh_args(ma);
+    mesh_converge_subdivisions(m.mesh.num_faces(), o);
+    r = run_mesh_convergence_study(m.mesh, std::filesystem::path(a.surface).filename().string(), o);
+  } else {
+    r = run_convergence_study(*surface, o);
+  }
   if (o.progress) std::fprintf(stderr, "\rconverge: %zu levels done.                         \n", r.levels.size());
 
   if (!a.output.empty()) write_csv(a.output, r);
   if (!a.plot.empty()) {
     const std::string csv = a.plot + ".csv";
     write_csv(csv, r);
-    const std::string title = r.surface + (r.irregular ? " irregular" : " regular") + ", " + to_string(r.quantity);
+    const std::string title = r.surface + (mesh_file ? "" : (r.irregular ? " irregular" : " regular")) + ", " +
+                              to_string(r.quantity) + (o.smooth_geometry ? ", smooth geometry" : "");
     const int rc = run_python({kPython, script.string(), csv, a.plot, title});
     if (rc != 0) throw InputError("--plot: " + script.string() + " failed (exit " + std::to_string(rc) + ")");
   }
@@ -134,6 +156,8 @@ int run_converge(const ConvergeArgs& a) {
     print_json({{"surface", r.surface},
                 {"quantity", to_string(r.quantity)},
                 {"irregular", r.irregular},
+                {"mesh_file", mesh_file ? nlohmann::json(a.surface) : nlohmann::json(nullptr)},
+                {"geometry", a.geometry},
                 {"seed", a.seed},
                 {"time", r.time},
                 {"mass", o.mass},
@@ -171,17 +195,28 @@ void add_converge(CLI::App& app, Runner& run) {
   auto args = std::make_shared<ConvergeArgs>();
   CLI::App* sub = app.add_subcommand(
       "converge",
-      "Convergence study on a refinement sequence of an analytic surface (MODEL.md section 8): error per "
-      "level, observed order between levels and least-squares fitted order.");
-  sub->add_option("SURFACE", args->surface, "NAME[:key=value,...] as for generate")->required();
+      "Convergence study on a refinement sequence (docs/validation.md): of an analytic surface, or of a mesh "
+      "file subdivided with its new vertices on its reconstructed surface; error per level, observed order "
+      "between levels and least-squares fitted order.");
+  sub->add_option("SURFACE", args->surface,
+                  "NAME[:key=value,...] as for generate, or a mesh file (levels: the mesh subdivided 1, 2, ... "
+                  "times, every vertex on its reconstructed surface, which is the reference)")
+      ->required();
+  sub->add_flag("--repair", args->mesh.repair, "mesh file: repair what can be repaired (as for info)");
+  sub->add_option("--weld-tolerance", args->mesh.weld_tolerance, "mesh file: weld corners closer than this");
+  sub->add_option("--geometry", args->geometry,
+                  "mesh (default): the polyhedral walk and its field models; smooth: each level's reconstructed "
+                  "surface against the reference (docs/model.md, \"The reconstructed surface\")");
+  sub->add_option("--jet-degree", args->jet_degree, "degree of the reconstructions' jets: 2, 3 or 4 (default)");
   sub->add_option("--levels", args->levels, "number of refinement levels K (>= 2)")->required();
   auto* start_level = sub->add_option("--start-level", args->start_level,
                   "first resolution: icosphere level for spheres/ellipsoids (default 2), else grid segments "
-                  "(default 16); each level halves h");
+                  "(default 16), for a mesh file the number of subdivisions (default 1); each level halves h");
   sub->add_flag("--irregular", args->irregular, "jittered meshes (as for generate)");
   add_seed_option(sub, args->seed, "seed of the jitter (default 1)");
   sub->add_option("--quantity", args->quantity, "pointwise, weak, force, trajectory (default) or holonomy");
-  sub->add_option("--field", args->field, "face (default), linear, vertex, galerkin or all");
+  sub->add_option("--field", args->field,
+                  "face (default), linear, vertex, galerkin, jet, exact (surface specs only), a comma list, or all");
   sub->add_option("--time", args->time, "T of trajectory and holonomy (default 5)");
   sub->add_option("--mass", args->mass, "disk mass m (default 1)");
   sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");

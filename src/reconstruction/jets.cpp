@@ -83,7 +83,8 @@ struct FitAttempt {
 };
 
 // One fit of degree d on the given points (first = the vertex); fills jet on success.
-FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_normal, VertexJet& jet) {
+FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_normal, double min_agreement,
+                   VertexJet& jet) {
   FitAttempt at;
   at.points = int(points.size());
   if (at.points < needed_points(d)) return at;
@@ -95,7 +96,7 @@ FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_no
   monge.comply_wrt_given_normal(given);
   const Vec3 n = to_vec(monge.normal_direction());
   at.normal_agreement = dot(n, mesh_normal);
-  if (!(at.normal_agreement >= kMinNormalAgreement)) return at;
+  if (!(at.normal_agreement >= min_agreement)) return at;
   const std::vector<double> c = monge.coefficients();
   // c: k1 k2 | b0 b1 b2 b3 | c0 c1 c2 c3 c4 (CGAL's Monge form
   // z = (k1 x^2 + k2 y^2)/2 + (b0 x^3 + 3 b1 x^2 y + 3 b2 x y^2 + b3 y^3)/6
@@ -187,7 +188,8 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
     FitAttempt last;
     int last_rings = 0;
     bool fitted = false;
-    for (int d = options.degree; d >= 2 && !fitted; --d) {
+    // Rings grown from kMinRings until a fit of degree d is well posed.
+    auto attempt = [&](int d, double min_agreement) {
       rings.start(v);
       bool more = true;
       while (rings.rings() < kMinRings && more) more = rings.grow();
@@ -197,20 +199,19 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
           const Vec3& p = mesh.position(w);
           points.emplace_back(p.x, p.y, p.z);
         }
-        last = try_fit(points, d, n, jet);
+        last = try_fit(points, d, n, min_agreement, jet);
         last_rings = rings.rings();
-        if (last.ok) {
-          fitted = true;
-          break;
-        }
+        if (last.ok) return true;
         // A fit that turned away from the mesh normal only gets worse on larger rings.
-        if (last.points >= needed_points(d) && last.condition <= kMaxJetCondition &&
-            !(last.normal_agreement >= kMinNormalAgreement))
-          break;
-        if (rings.rings() >= kMaxJetRings || !more) break;
+        if (last.points >= needed_points(d) && last.condition <= kMaxJetCondition) return false;
+        if (rings.rings() >= kMaxJetRings || !more) return false;
         more = rings.grow();
       }
-    }
+    };
+    for (int d = options.degree; d >= 2 && !fitted; --d) fitted = attempt(d, kMinNormalAgreement);
+    // Last resort where the mesh folds (its vertex normal means little there): degree 2
+    // without the normal test, flagged.
+    if (!fitted && (fitted = attempt(2, -2.0))) jet.unchecked_normal = true;
     if (!fitted) {
       char buf[400];
       std::snprintf(buf, sizeof buf,
@@ -222,7 +223,8 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
     }
     jet.valid = true;
     jet.boundary = mesh.is_boundary_vertex(v);
-    jet.fallback = jet.degree < options.degree;
+    jet.fallback = jet.degree < options.degree || jet.unchecked_normal;
+    jets.unchecked_normals += jet.unchecked_normal ? 1 : 0;
     jet.rings = std::uint8_t(last_rings);
     jets.fallbacks += jet.fallback ? 1 : 0;
     jets.boundary_vertices += jet.boundary ? 1 : 0;

@@ -17,8 +17,11 @@
 // kMaxJetCondition. A fit whose normal turns more than 60 degrees from the mesh's vertex
 // normal (a neighbourhood that wraps round a thin part) is not well posed either. Where no
 // well-posed fit of degree d exists, the next lower degree is tried (down to 2) and the
-// vertex is counted as a fallback; where none of degree 2 exists, fit_vertex_jets throws
-// InputError naming the vertex. Boundary vertices use their one-sided rings and are
+// vertex is counted as a fallback. Last resort, where the mesh folds back on itself (a
+// region too coarse for its curvature, where the vertex normal means little): degree 2
+// without the normal test, flagged unchecked_normal. Where not even that exists (too few
+// points, or all of them nearly on a line), fit_vertex_jets throws InputError naming the
+// vertex. Boundary vertices use their one-sided rings and are
 // flagged. Isolated vertices (no face) get no jet (valid = false).
 #pragma once
 
@@ -45,7 +48,8 @@ struct JetOptions {
 struct VertexJet {
   bool valid = false;     // false only for isolated vertices
   bool boundary = false;  // fitted on a one-sided neighbourhood
-  bool fallback = false;  // fitted at a lower degree than asked
+  bool fallback = false;  // fitted at a lower degree than asked, or unchecked_normal
+  bool unchecked_normal = false;  // the last resort below: degree 2, normal test skipped
   std::uint8_t degree = 0, rings = 0;
   std::uint16_t points = 0;
   double condition = 0;
@@ -70,7 +74,7 @@ struct VertexJet {
 struct Jets {
   int degree = 4;  // asked
   std::vector<VertexJet> vertex;
-  Index fallbacks = 0, boundary_vertices = 0;
+  Index fallbacks = 0, boundary_vertices = 0, unchecked_normals = 0;
   int max_rings = 0;
   double max_condition = 0;
 };

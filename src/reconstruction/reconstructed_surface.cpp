@@ -266,7 +266,15 @@ ChartPoint ReconstructedSurface::locate(const Vec3& p) const {
   }
   bool ok = false, beyond = false;
   ChartPoint c;
-  if (cache_.valid) c = newton_from(p, cache_.chart, ok, beyond);  // from the last answer
+  if (cache_.valid) {
+    // From the last answer, if p is near it: within a quarter of the shortest edge of
+    // its face (a path's next step, a projection of the point just returned). Newton
+    // finds a local minimum, so a far point starts from its closest flat face instead.
+    const Triangle& t = triangles_[cache_.chart.face];
+    double l2 = norm2(positions_[t[1]] - positions_[t[0]]);
+    l2 = std::min({l2, norm2(positions_[t[2]] - positions_[t[1]]), norm2(positions_[t[0]] - positions_[t[2]])});
+    if (norm2(p - cache_.point) <= 0.0625 * l2) c = newton_from(p, cache_.chart, ok, beyond);
+  }
   if (!ok) {
     if (!bvh_) bvh_ = std::make_unique<TriangleBvh>(TriangleBvh::build(positions_, triangles_));
     const TriangleBvh::Hit hit = bvh_->closest_point(p);
@@ -332,6 +340,16 @@ double ReconstructedSurface::face_total_curvature(Index f, int levels) const {
     const PatchPoint P = evaluate(f, b1, b2);
     return P.K * P.area_element;
   });
+}
+
+std::vector<Index> ReconstructedSurface::folded_faces() const {
+  std::vector<Index> out;
+  for (Index f = 0; f < num_faces(); ++f) {
+    const Triangle& t = triangles_[f];
+    const Vec3 n = cross(positions_[t[1]] - positions_[t[0]], positions_[t[2]] - positions_[t[0]]);
+    if (!(dot(evaluate(f, 1.0 / 3, 1.0 / 3).N, n) > 0)) out.push_back(f);
+  }
+  return out;
 }
 
 double ReconstructedSurface::face_area(Index f, int levels) const {

@@ -21,8 +21,11 @@
 //
 // Closest point: Newton's method on |X(f, b) - p|^2 in the chart (with the curvature
 // term, Gauss-Newton where that is not positive), stepping across edges into the
-// neighbouring face, from the face of the previous answer (a hint kept in the object) or,
-// when that fails or there is none, from the closest point of the flat mesh (a BVH).
+// neighbouring face, from the chart of the previous answer (a hint kept in the object) when
+// p lies within a quarter of that face's shortest edge of the previous answer (the next
+// step of a path), else (or when that fails) from the closest point of the flat mesh (a
+// BVH, geometry/triangle_bvh.h): Newton finds a local minimum, so a far start could land
+// on another sheet.
 // At a boundary edge the point is clamped to the edge (S_h ends there) and
 // beyond_boundary() reports it.
 //
@@ -99,6 +102,11 @@ class ReconstructedSurface final : public Surface {
   // Integral of K over the patch of face f (the 7-point degree-5 rule on 4^levels
   // sub-triangles of the chart).
   double face_total_curvature(Index face, int levels = 1) const;
+  // Faces whose patch turns against the face: the normal of S_h at the face's centroid
+  // makes an angle of more than 90 degrees with the face normal (S_h folds there: the
+  // mesh is too coarse for its curvature, a radius of curvature below the edge length).
+  // O(F) evaluations; computed on each call.
+  std::vector<Index> folded_faces() const;
   // Area of the patch of face f (same rule).
   double face_area(Index face, int levels = 1) const;
   // The point of S_h at vertex v (its jet's projection of the vertex).

@@ -7,6 +7,7 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <limits>
 #include <random>
 
 #include "core/error.h"
@@ -39,7 +40,23 @@ void default_start(const Surface& surface, double speed, Vec3& position, Vec3& v
 void default_start_on_mesh(const HalfedgeMesh& mesh, const Surface& surface, double speed, Vec3& position,
                            Vec3& velocity) {
   if (mesh.num_faces() == 0) throw InputError("the mesh has no faces");
-  const Index f = Index(std::floor(0.6 * (std::sqrt(5.0) - 1) / 2 * mesh.num_faces()));
+  Index f = Index(std::floor(0.6 * (std::sqrt(5.0) - 1) / 2 * mesh.num_faces()));
+  if (const auto* rs = dynamic_cast<const ReconstructedSurface*>(&surface); rs && rs->num_faces() == mesh.num_faces()) {
+    // The best-resolved face: the smallest largest |principal curvature| at its corners
+    // times its longest edge (lowest index on ties), so that a scan's default path starts
+    // where the mesh resolves its curvature.
+    double best = std::numeric_limits<double>::infinity();
+    for (Index g = 0; g < mesh.num_faces(); ++g) {
+      const Triangle& t = mesh.triangle(g);
+      double k = 0, l = 0;
+      for (int i = 0; i < 3; ++i) {
+        const VertexJet& j = rs->jets().vertex[t[i]];
+        k = std::max({k, std::abs(j.k1), std::abs(j.k2)});
+        l = std::max(l, norm(mesh.position(t[(i + 1) % 3]) - mesh.position(t[i])));
+      }
+      if (k * l < best) best = k * l, f = g;
+    }
+  }
   const Triangle& t = mesh.triangle(f);
   const Vec3 p0 = mesh.position(t[0]), e1 = mesh.position(t[1]) - p0, e2 = mesh.position(t[2]) - p0;
   position = surface.closest_point(p0 + 0.29 * e1 + 0.33 * e2);
@@ -103,19 +120,31 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   if (o.trajectory_samples < 1) throw InputError("trajectory samples must be at least 1");
   if (o.fields.empty()) throw InputError("no field model to compare");
   if (mesh.num_faces() == 0) throw InputError("the mesh has no faces");
-  // J v = n x v on both sides only if the mesh is oriented like the surface's normal.
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
-    const Vec3 p0 = mesh.position(mesh.tail(3 * f)), p1 = mesh.position(mesh.tail(3 * f + 1)),
-               p2 = mesh.position(mesh.tail(3 * f + 2));
-    const Vec3 x = (p0 + p1 + p2) / 3.0;
-    if (!(dot(cross(p1 - p0, p2 - p0), surface.normal(surface.closest_point(x))) > 0))
-      throw InputError("face " + std::to_string(f) + " of the mesh is oriented against the surface normal of " +
-                       surface.spec());
-  }
-
   const auto* reconstruction = dynamic_cast<const ReconstructedSurface*>(&surface);
   if (reconstruction && reconstruction->num_faces() != mesh.num_faces()) reconstruction = nullptr;  // of another mesh
   CompareResult r;
+  // J v = n x v on both sides only if the mesh is oriented like the surface's normal. A
+  // reconstruction is oriented like its mesh by construction; where it folds (a mesh too
+  // coarse for its curvature) the faces are counted, not refused.
+  const bool reconstructed = dynamic_cast<const ReconstructedSurface*>(&surface) != nullptr;
+  if (reconstruction) {
+    const std::vector<Index> folded = reconstruction->folded_faces();
+    r.folded_faces = folded.size();
+    if (!folded.empty()) r.first_folded_face = folded.front();
+  }
+  for (Index f = 0; f < mesh.num_faces() && !reconstruction; ++f) {
+    const Vec3 p0 = mesh.position(mesh.tail(3 * f)), p1 = mesh.position(mesh.tail(3 * f + 1)),
+               p2 = mesh.position(mesh.tail(3 * f + 2));
+    const Vec3 x = (p0 + p1 + p2) / 3.0;
+    if (!(dot(cross(p1 - p0, p2 - p0), surface.normal(surface.closest_point(x))) > 0)) {
+      if (reconstructed) {
+        if (r.folded_faces++ == 0) r.first_folded_face = f;
+        continue;
+      }
+      throw InputError("face " + std::to_string(f) + " of the mesh is oriented against the surface normal of " +
+                       surface.spec());
+    }
+  }
   r.surface = surface.spec();
   r.vertices = mesh.num_vertices();
   r.faces = mesh.num_faces();

@@ -78,6 +78,10 @@ struct CompareResult {
   Vec3 start_position, start_velocity;  // on the smooth surface
   double exact_total_flux = 0;          // sum over faces of the exact integrals
   long long smooth_steps = 0;
+  // A reconstructed surface: faces where it turns against the mesh (ReconstructedSurface::
+  // folded_faces, or a closest point whose normal opposes the face), and the first.
+  std::size_t folded_faces = 0;
+  Index first_folded_face = kInvalidIndex;
   std::vector<FieldComparison> fields;
 };
 
@@ -86,8 +90,10 @@ struct CompareResult {
 // 0.3 rad from the u-direction towards the v-direction (a generic point, no symmetry).
 void default_start(const Surface& surface, double speed, Vec3& position, Vec3& velocity);
 // The default start of a surface without a parametrisation (the reconstruction of a mesh
-// file): the point of face floor(0.3708 F) at barycentric (0.29, 0.33), projected onto
-// the surface, heading 0.3 rad from that face's first edge towards n x edge.
+// file): in the best-resolved face of the mesh (the smallest max |k1|, |k2| at its corners
+// times its longest edge; face floor(0.3708 F) if the surface is not the mesh's own
+// reconstruction), at barycentric (0.29, 0.33), projected onto the surface, heading
+// 0.3 rad from that face's first edge towards n x edge.
 void default_start_on_mesh(const HalfedgeMesh& mesh, const Surface& surface, double speed, Vec3& position,
                            Vec3& velocity);
 

@@ -1,9 +1,17 @@
-// Convergence studies (MODEL.md section 8, issue 7): a refinement sequence of meshes of
-// an analytic surface (icosphere levels for spheres and ellipsoids, each halving h;
-// otherwise the grid resolution doubled per level), one error quantity per level and
-// field model, the observed order between consecutive levels
-// p_k = log(e_k / e_{k+1}) / log(h_k / h_{k+1}) and the least-squares order (slope of
-// log e against log h over all levels).
+// Convergence studies (docs/validation.md): a refinement sequence of meshes of an analytic
+// surface (icosphere levels for spheres and ellipsoids, each halving h; otherwise the grid
+// resolution doubled per level), or of a mesh file (the mesh subdivided 1:4 per level,
+// every vertex placed on the file's reconstructed surface S_h, which is then the smooth
+// reference: mesh/subdivide.h), one error quantity per level and field model, the
+// observed order between consecutive levels p_k = log(e_k / e_{k+1}) / log(h_k / h_{k+1})
+// and the least-squares order (slope of log e against log h over all levels).
+//
+// Geometry. mesh (default): the quantities of the exact polyhedral walk and its field
+// models. smooth: each level's own reconstruction S_k against the reference, one series
+// "smooth": pointwise = max |K_jet(v) - K(closest point)|, weak = |sum over S_k's patches
+// of K phi dA - reference|, force = area-weighted RMS of L|v| (K of S_k - K) at the face
+// centroids' points of S_k, trajectory / holonomy = the smooth disk on S_k against the
+// smooth disk on the reference.
 #pragma once
 
 #include <functional>
@@ -12,6 +20,7 @@
 
 #include "core/vec.h"
 #include "geometry/field_model.h"
+#include "mesh/halfedge_mesh.h"
 
 namespace gg {
 
@@ -59,12 +68,14 @@ struct ConvergeOptions {
   double mass = 1.0, spin_momentum = 1.0, speed = 1.0;
   bool explicit_start = false;
   Vec3 position, velocity;
+  bool smooth_geometry = false;  // see above
+  int jet_degree = 4;            // jets of the reconstructions (smooth geometry, jet field, mesh files)
   // Called before each level is computed: (level index, number of levels, faces).
   std::function<void(int, int, std::size_t)> progress;
 };
 
 struct ConvergeLevel {
-  int resolution = 0;  // icosphere level or grid segments
+  int resolution = 0;  // icosphere level or grid segments (mesh file: subdivisions)
   double h = 0;        // mean edge length
   std::size_t faces = 0;
   std::vector<double> errors;  // one per series (ConvergeResult::series)
@@ -99,5 +110,15 @@ double fitted_order(const std::vector<double>& h, const std::vector<double>& e);
 
 // Runs the study. Throws InputError for bad parameters (levels, T <= 0, ...).
 ConvergeResult run_convergence_study(const Surface& surface, const ConvergeOptions& options);
+
+// Subdivision counts of a mesh-file study: start_level (default 1) .. start + levels - 1;
+// throws InputError if levels < 2 or the finest level would exceed kMaxConvergeFaces.
+std::vector<int> mesh_converge_subdivisions(std::size_t base_faces, const ConvergeOptions& options);
+
+// The study of a mesh file: levels subdivide `base` (mesh_converge_subdivisions), the
+// reference is base's reconstruction with options.jet_degree. `label` names the file in
+// the result. Throws as fit_vertex_jets for a mesh without well-posed jets.
+ConvergeResult run_mesh_convergence_study(const HalfedgeMesh& base, const std::string& label,
+                                          const ConvergeOptions& options);
 
 }  // namespace gg
