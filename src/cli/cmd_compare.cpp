@@ -31,7 +31,8 @@ namespace {
 
 
 struct CompareArgs {
-  std::string surface, field = "face", samples = "centroids", position, velocity, output, plot, jet_degree = "4";
+  std::string surface, field = "face", samples = "centroids", position, velocity, output, plot;
+  JetArgs jet;
   MeshArgs mesh;  // path = the positional when it names an existing file
   int resolution = 0;
   bool resolution_given = false;
@@ -108,7 +109,7 @@ int run_compare(const CompareArgs& a) {
   }
   CompareOptions o;
   o.fields = parse_field_list(a.field, !mesh_file);
-  o.jet_degree = parse_jet_degree(a.jet_degree);
+  o.jets = parse_jet_args(a.jet);
   o.samples = parse_compare_samples(a.samples);
   o.sample_seed = a.seed;
   o.explicit_start = parse_explicit_start(a.position, a.velocity, a.speed_given, o.position, o.velocity);
@@ -136,7 +137,7 @@ int run_compare(const CompareArgs& a) {
     MeshArgs ma = a.mesh;
     ma.path = a.surface;
     m = load_mesh_args(ma);
-    reconstruction = std::make_unique<ReconstructedSurface>(ReconstructedSurface::build(m.mesh, {o.jet_degree}));
+    reconstruction = std::make_unique<ReconstructedSurface>(ReconstructedSurface::build(m.mesh, o.jets));
     reconstruction->set_label(std::filesystem::path(a.surface).filename().string());
   } else {
     GenerateOptions g;
@@ -189,7 +190,7 @@ int run_compare(const CompareArgs& a) {
     return 0;
   }
   if (mesh_file)
-    std::printf("%s against its reconstructed surface (jets of degree %d): ", a.surface.c_str(), o.jet_degree);
+    std::printf("%s against its reconstructed surface (jets of degree %d): ", a.surface.c_str(), o.jets.degree);
   std::printf("%s resolution %d%s: %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n",
               r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "", unsigned(r.vertices),
               unsigned(r.faces), r.mean_edge_length, o.time, o.spin_momentum, o.mass, norm(r.start_velocity));
@@ -217,7 +218,7 @@ void add_compare(CLI::App& app, Runner& run) {
       sub->add_option("--resolution", args->resolution, "as for generate (surface specs only; required there)");
   sub->add_flag("--repair", args->mesh.repair, "mesh file: repair what can be repaired (as for info)");
   sub->add_option("--weld-tolerance", args->mesh.weld_tolerance, "mesh file: weld corners closer than this");
-  sub->add_option("--jet-degree", args->jet_degree, "degree of the reconstruction's jets: 2, 3 or 4 (default)");
+  add_jet_options(sub, args->jet);
   sub->add_flag("--irregular", args->irregular, "jittered mesh (as for generate)");
   add_seed_option(sub, args->seed, "seed of the jitter and of --samples random (default 1)");
   sub->add_option("--field", args->field,

@@ -30,7 +30,8 @@ namespace {
 
 struct ConvergeArgs {
   std::string surface, quantity = "trajectory", field = "face", output, plot, position, velocity;
-  std::string geometry = "mesh", jet_degree = "4";
+  std::string geometry = "mesh";
+  JetArgs jet;
   MeshArgs mesh;
   int levels = 0, start_level = -1;
   bool irregular = false, json = false;
@@ -70,7 +71,7 @@ int run_converge(const ConvergeArgs& a) {
   o.quantity = parse_converge_quantity(a.quantity);
   o.fields = parse_field_list(a.field, !mesh_file);
   o.smooth_geometry = parse_geometry(a.geometry);
-  o.jet_degree = parse_jet_degree(a.jet_degree);
+  o.jets = parse_jet_args(a.jet);
   if (o.smooth_geometry && a.field != "face")
     throw UsageError("--geometry smooth studies the reconstruction itself: --field is for the mesh geometry");
   o.levels = a.levels;
@@ -207,7 +208,7 @@ void add_converge(CLI::App& app, Runner& run) {
   sub->add_option("--geometry", args->geometry,
                   "mesh (default): the polyhedral walk and its field models; smooth: each level's reconstructed "
                   "surface against the reference (docs/model.md, \"The reconstructed surface\")");
-  sub->add_option("--jet-degree", args->jet_degree, "degree of the reconstructions' jets: 2, 3 or 4 (default)");
+  add_jet_options(sub, args->jet);
   sub->add_option("--levels", args->levels, "number of refinement levels K (>= 2)")->required();
   auto* start_level = sub->add_option("--start-level", args->start_level,
                   "first resolution: icosphere level for spheres/ellipsoids (default 2), else grid segments "

@@ -26,7 +26,8 @@ namespace {
 struct CurvatureArgs {
   MeshArgs mesh;
   std::string area = "barycentric";
-  std::string method = "defect", jet_degree = "4";
+  std::string method = "defect";
+  JetArgs jet;
   std::string reference;
   std::string output;
   bool json = false;
@@ -112,7 +113,7 @@ int run_curvature(const CurvatureArgs& args) {
   if (args.method != "defect" && args.method != "jet")
     throw UsageError("unknown --method '" + args.method + "' (expected defect or jet)");
   const bool jet_method = args.method == "jet";
-  const int jet_degree = parse_jet_degree(args.jet_degree);
+  const JetOptions jet_options = parse_jet_args(args.jet);
   std::unique_ptr<Surface> reference;
   if (!args.reference.empty()) reference = parse_surface(args.reference);
   const OutputKind out_kind = output_kind(args.output);
@@ -127,7 +128,7 @@ int run_curvature(const CurvatureArgs& args) {
   JetColumns jet_columns;
   double jet_total = 0;
   if (jet_method) {
-    jets = fit_vertex_jets(mesh, {jet_degree});
+    jets = fit_vertex_jets(mesh, jet_options);
     const Index nv = mesh.num_vertices();
     jet_columns.H.assign(nv, 0.0), jet_columns.k1.assign(nv, 0.0), jet_columns.k2.assign(nv, 0.0);
     for (Index v = 0; v < nv; ++v) {
@@ -226,7 +227,7 @@ void add_curvature(CLI::App& app, Runner& run) {
   sub->add_option("--method", args->method,
                   "defect (default): angle defect / vertex area; jet: K of the osculating jet fitted at each vertex "
                   "(docs/model.md, \"The reconstructed surface\"), with H, k1, k2 columns");
-  sub->add_option("--jet-degree", args->jet_degree, "Degree of the jets of --method jet: 2, 3 or 4 (default)");
+  add_jet_options(sub, args->jet);
   sub->add_option("--area", args->area, "Vertex area: barycentric (default) or voronoi (mixed, Meyer et al.)");
   sub->add_option("--reference", args->reference,
                   "Analytic surface (e.g. torus:a=2,b=1): compare K_v with its exact K at the closest point");

@@ -40,7 +40,8 @@ constexpr double kMaxStartDistanceInDiagonals = 10.0;
 struct SimulateArgs {
   MeshArgs mesh;
   std::string position, velocity, gravity, field = "face", boundary = "stop", output;
-  std::string reference, geometry = "mesh", jet_degree = "4";
+  std::string reference, geometry = "mesh";
+  JetArgs jet;
   double mass = std::numeric_limits<double>::quiet_NaN();
   double spin_momentum = std::numeric_limits<double>::quiet_NaN();
   double axial_inertia = 1.0;
@@ -206,7 +207,7 @@ int run_simulate(const SimulateArgs& a) {
   const BoundaryPolicy boundary = parse_boundary_policy(a.boundary);
   const bool smooth = parse_geometry(a.geometry);
   FieldSources sources;
-  sources.jets.degree = parse_jet_degree(a.jet_degree);
+  sources.jets = parse_jet_args(a.jet);
   std::unique_ptr<Surface> reference;
   if (!a.reference.empty()) reference = parse_surface(a.reference);
   sources.reference = reference.get();
@@ -367,7 +368,7 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--geometry", args->geometry,
                   "mesh (default): the exact walk across the faces; smooth: the smooth disk on the mesh's "
                   "reconstructed surface (docs/model.md, \"The reconstructed surface\"; needs --time)");
-  sub->add_option("--jet-degree", args->jet_degree, "Degree of the vertex jets of the reconstruction: 2, 3, 4 (default)");
+  add_jet_options(sub, args->jet);
   sub->add_option("--time", args->time, "Walk for this time T >= 0");
   sub->add_option("--crossings", args->crossings, "Walk for N face crossings");
   sub->add_option("--boundary", args->boundary, "At a boundary: stop (default) or reflect (specular)");

@@ -29,7 +29,8 @@ struct TopArgs {
   double I1 = kNaN, I3 = kNaN, mass = kNaN, length = kNaN, gravity = kNaN, omega3 = kNaN, theta0 = kNaN;
   double phidot0 = 0.0, thetadot0 = 0.0, time = kNaN, samples_per_period = 400.0;
   int resolution = 5;
-  std::string field = "face", output, plot, geometry = "mesh", jet_degree = "4";
+  std::string field = "face", output, plot, geometry = "mesh";
+  JetArgs jet;
   bool json = false;
 };
 
@@ -78,7 +79,7 @@ int run_top(const TopArgs& a) {
   o.resolution = a.resolution;
   o.field = parse_field_model_kind(a.field);
   o.smooth_geometry = parse_geometry(a.geometry);
-  o.jet_degree = parse_jet_degree(a.jet_degree);
+  o.jets = parse_jet_args(a.jet);
   if (o.smooth_geometry && a.field != "face")
     throw UsageError("--geometry smooth feels the reconstructed surface's own K: --field is for the mesh walk");
   o.samples_per_period = a.samples_per_period;
@@ -164,7 +165,7 @@ void add_top(CLI::App& app, Runner& run) {
   sub->add_option("--geometry", a->geometry,
                   "mesh (default): the exact walk on the icosphere; smooth: the smooth disk on its reconstructed "
                   "surface (docs/model.md, \"The reconstructed surface\")");
-  sub->add_option("--jet-degree", a->jet_degree, "Degree of the reconstruction's jets: 2, 3 or 4 (default)");
+  add_jet_options(sub, a->jet);
   sub->add_option("--samples-per-period", a->samples_per_period,
                   "Samples of the paths per nutation period (default 400, >= 8)");
   sub->add_option("-o,--output", a->output, "CSV source,t,theta,phi for mesh, rigid_body and quadrature");

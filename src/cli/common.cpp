@@ -139,6 +139,23 @@ std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analy
   return kinds;
 }
 
+void add_jet_options(CLI::App* sub, JetArgs& args) {
+  sub->add_option("--jet-degree", args.degree,
+                  "Degree of the vertex jets of the reconstruction: 2, 3 or 4 (default; docs/model.md, \"The "
+                  "reconstructed surface\")");
+  sub->add_option("--jet-rings", args.rings,
+                  "Smallest ring neighbourhood of a jet fit, 1 (default) to 6; larger smooths a noisy scan");
+}
+
+JetOptions parse_jet_args(const JetArgs& args) {
+  JetOptions o;
+  o.degree = parse_jet_degree(args.degree);
+  if (args.rings < 1 || args.rings > kMaxJetRings)
+    throw UsageError("--jet-rings must be in 1.." + std::to_string(kMaxJetRings) + ", not " + std::to_string(args.rings));
+  o.min_rings = args.rings;
+  return o;
+}
+
 bool parse_geometry(const std::string& name) {
   if (name == "mesh") return false;
   if (name == "smooth") return true;

@@ -9,6 +9,7 @@
 #include "core/vec.h"
 #include "geometry/field_model.h"
 #include "mesh/load.h"
+#include "reconstruction/jets.h"
 
 namespace gg::cli {
 
@@ -50,6 +51,15 @@ bool names_mesh_file(const std::string& positional);
 // linear, vertex, galerkin, jet, and exact where there is an analytic surface). exact
 // without one is a UsageError.
 std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
+
+// --jet-degree D and --jet-rings K of the commands that fit jets (docs/model.md, "The
+// reconstructed surface"), and their parsing (UsageError for values out of range).
+struct JetArgs {
+  std::string degree = "4";
+  int rings = 1;
+};
+void add_jet_options(CLI::App* sub, JetArgs& args);
+JetOptions parse_jet_args(const JetArgs& args);
 
 // --geometry mesh|smooth: true for smooth (the reconstructed surface), UsageError otherwise.
 bool parse_geometry(const std::string& name);

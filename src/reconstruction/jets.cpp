@@ -21,7 +21,6 @@ using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
 
 int coefficient_count(int d) { return (d + 1) * (d + 2) / 2; }
 int needed_points(int d) { return coefficient_count(d) + (coefficient_count(d) + 3) / 4; }
-constexpr int kMinRings = 1;
 constexpr double kMinNormalAgreement = 0.5;  // cos 60 degrees
 
 Vec3 to_vec(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
@@ -171,6 +170,9 @@ int parse_jet_degree(const std::string& text) {
 Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
   if (options.degree < 2 || options.degree > 4)
     throw UsageError("jet degree must be 2, 3 or 4, not " + std::to_string(options.degree));
+  if (options.min_rings < 1 || options.min_rings > kMaxJetRings)
+    throw UsageError("--jet-rings must be in 1.." + std::to_string(kMaxJetRings) + ", not " +
+                     std::to_string(options.min_rings));
   Jets jets;
   jets.degree = options.degree;
   jets.vertex.resize(mesh.num_vertices());
@@ -188,11 +190,11 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
     FitAttempt last;
     int last_rings = 0;
     bool fitted = false;
-    // Rings grown from kMinRings until a fit of degree d is well posed.
+    // Rings grown from options.min_rings until a fit of degree d is well posed.
     auto attempt = [&](int d, double min_agreement) {
       rings.start(v);
       bool more = true;
-      while (rings.rings() < kMinRings && more) more = rings.grow();
+      while (rings.rings() < options.min_rings && more) more = rings.grow();
       for (;;) {
         points.clear();
         for (const Index w : rings.vertices()) {

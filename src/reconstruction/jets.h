@@ -10,10 +10,10 @@
 // a sphere with outward normal has principal curvatures +1/R, H = +1/R, K = 1/R^2. In the
 // Monge form h = -(k1 u^2 + k2 v^2) / 2 + ..., i.e. a_20 = -k(d1) / 2, a_02 = -k(d2) / 2.
 //
-// The neighbourhood: the k-ring of the vertex for k = k_min(d) = max(1, d - 1) rings
-// (2 rings for degree 3, 3 for degree 4), grown one ring at a time up to kMaxJetRings
-// until the fit is well posed: at least 3/2 as many points as the jet has coefficients,
-// and a condition number of the (preconditioned) least-squares matrix at most
+// The neighbourhood: the k-ring of the vertex from k = min_rings (default 1), grown one
+// ring at a time up to kMaxJetRings until the fit is well posed: at least 5/4 as many
+// points as the jet has coefficients (19 for degree 4: the 2-ring of a valence-6 vertex,
+// the 3-ring at valence 5; 13 for degree 3: the 2-ring), and a condition number of the (preconditioned) least-squares matrix at most
 // kMaxJetCondition. A fit whose normal turns more than 60 degrees from the mesh's vertex
 // normal (a neighbourhood that wraps round a thin part) is not well posed either. Where no
 // well-posed fit of degree d exists, the next lower degree is tried (down to 2) and the
@@ -42,7 +42,8 @@ inline constexpr int kMaxJetRings = 6;
 inline constexpr double kMaxJetCondition = 1e6;
 
 struct JetOptions {
-  int degree = 4;  // 2, 3 or 4
+  int degree = 4;     // 2, 3 or 4
+  int min_rings = 1;  // the neighbourhood starts at this many rings (1..kMaxJetRings); more smooths noise
 };
 
 struct VertexJet {

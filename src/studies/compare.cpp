@@ -243,7 +243,7 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
     c.kind = kind;
     FieldSources sources;
     sources.reconstruction = reconstruction;
-    sources.jets.degree = o.jet_degree;
+    sources.jets = o.jets;
     sources.reference = reconstruction ? nullptr : &surface;
     if (kind == FieldModelKind::exact && reconstruction)
       throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "

@@ -20,6 +20,7 @@
 #include "core/vec.h"
 #include "geometry/field_model.h"
 #include "mesh/halfedge_mesh.h"
+#include "reconstruction/jets.h"
 #include "surfaces/face_flux.h"
 #include "surfaces/surface.h"
 
@@ -47,7 +48,7 @@ struct CompareOptions {
   // degree-5 rule per face.
   int flux_quadrature_levels = 2;
   bool keep_trajectories = false;  // fill FieldComparison::mesh_path / smooth_path
-  int jet_degree = 4;              // of the jets behind the jet field model
+  JetOptions jets;                 // of the reconstruction behind the jet field model
 };
 
 struct PathPoint {

@@ -159,7 +159,7 @@ struct SmoothReference {
 // One level of a smooth-geometry study (see converge.h).
 void smooth_level(const Surface& reference, const HalfedgeMesh& mesh, const ConvergeOptions& o, double weak_exact,
                   const SmoothReference* ref, ConvergeLevel& L) {
-  const ReconstructedSurface S = ReconstructedSurface::build(mesh, {o.jet_degree});
+  const ReconstructedSurface S = ReconstructedSurface::build(mesh, o.jets);
   switch (o.quantity) {
     case ConvergeQuantity::pointwise: {
       double e = 0;
@@ -292,7 +292,7 @@ ConvergeResult run_study(const Surface& reference, const std::vector<int>& res, 
         co.explicit_start = o.explicit_start || !reference.has_parametrisation();
         co.position = oo.position;
         co.velocity = oo.velocity;
-        co.jet_degree = o.jet_degree;
+        co.jets = o.jets;
         const CompareResult cr = compare_with_surface(reference, mesh, co);
         for (const FieldComparison& c : cr.fields) {
           double e = 0;
@@ -359,7 +359,7 @@ std::vector<int> mesh_converge_subdivisions(std::size_t base_faces, const Conver
 ConvergeResult run_mesh_convergence_study(const HalfedgeMesh& base, const std::string& label, const ConvergeOptions& o) {
   if (o.irregular) throw UsageError("--irregular is for a surface spec, not for a mesh file");
   const std::vector<int> res = mesh_converge_subdivisions(base.num_faces(), o);
-  ReconstructedSurface reference = ReconstructedSurface::build(base, {o.jet_degree});
+  ReconstructedSurface reference = ReconstructedSurface::build(base, o.jets);
   reference.set_label(label);
   // Levels: subdivided from the previous one; every vertex placed on S_h through its chart.
   SubdividedMesh current = subdivision_level_zero(base);

@@ -21,6 +21,7 @@
 #include "core/vec.h"
 #include "geometry/field_model.h"
 #include "mesh/halfedge_mesh.h"
+#include "reconstruction/jets.h"
 
 namespace gg {
 
@@ -69,7 +70,7 @@ struct ConvergeOptions {
   bool explicit_start = false;
   Vec3 position, velocity;
   bool smooth_geometry = false;  // see above
-  int jet_degree = 4;            // jets of the reconstructions (smooth geometry, jet field, mesh files)
+  JetOptions jets;               // of the reconstructions (smooth geometry, jet field, mesh files)
   // Called before each level is computed: (level index, number of levels, faces).
   std::function<void(int, int, std::size_t)> progress;
 };
@@ -116,7 +117,7 @@ ConvergeResult run_convergence_study(const Surface& surface, const ConvergeOptio
 std::vector<int> mesh_converge_subdivisions(std::size_t base_faces, const ConvergeOptions& options);
 
 // The study of a mesh file: levels subdivide `base` (mesh_converge_subdivisions), the
-// reference is base's reconstruction with options.jet_degree. `label` names the file in
+// reference is base's reconstruction with options.jets. `label` names the file in
 // the result. Throws as fit_vertex_jets for a mesh without well-posed jets.
 ConvergeResult run_mesh_convergence_study(const HalfedgeMesh& base, const std::string& label,
                                           const ConvergeOptions& options);

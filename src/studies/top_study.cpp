@@ -136,7 +136,7 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
     v0 = r.start_speed_offset * e_theta;
   }
   if (o.smooth_geometry) {
-    const ReconstructedSurface S = ReconstructedSurface::build(m.mesh, {o.jet_degree});
+    const ReconstructedSurface S = ReconstructedSurface::build(m.mesh, o.jets);
     SmoothWalkOptions so;
     so.mass = r.disk.mass;
     so.spin_momentum = r.disk.spin_momentum;
@@ -160,7 +160,7 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
     unwrap(r.mesh_track.phi);
     return r;
   }
-  const FieldModel field = build_field_model(m.mesh, o.field, {.reconstruction = nullptr, .jets = {o.jet_degree},
+  const FieldModel field = build_field_model(m.mesh, o.field, {.reconstruction = nullptr, .jets = o.jets,
                                                                .reference = surface.get()});
   const DiskParameters disk{r.disk.mass, r.disk.spin_momentum, r.disk.axial_inertia};
   const WalkSurface walk_surface = WalkSurface::build(m.mesh, field, disk, Vec3{0, 0, -o.top.gravity});

@@ -11,6 +11,7 @@
 
 #include "core/vec.h"
 #include "geometry/field_model.h"
+#include "reconstruction/jets.h"
 #include "smooth/top.h"
 
 namespace gg {
@@ -21,10 +22,10 @@ struct TopStudyOptions {
   int resolution = 5;       // icosphere level
   FieldModelKind field = FieldModelKind::face;
   // false: the exact walk on the icosphere mesh; true: the smooth disk on the mesh's
-  // reconstructed surface (reconstruction/smooth_walk.h, jets of jet_degree). The "mesh"
+  // reconstructed surface (reconstruction/smooth_walk.h, jets of `jets`). The "mesh"
   // summary and track then describe that smooth walk.
   bool smooth_geometry = false;
-  int jet_degree = 4;
+  JetOptions jets;
   double samples_per_period = 400.0;  // sample_dt = nutation period (quadrature) / this
 };
 
