@@ -204,5 +204,48 @@ TEST(Jets, InputsWithoutAWellPosedJetNameTheVertex) {
   }
 }
 
+// Every shared mesh that loads gets jets without a NaN, and its reconstruction is finite
+// at every face centroid; the triangle soup (100 lone triangles, 3 points per component)
+// is refused naming a vertex. Scans have noisy jets (|K| up to ~1e7 on horse.ply): that
+// is the data's, not a NaN.
+TEST(Jets, EverySharedMeshThatLoads) {
+  GG_REQUIRE_SHARED_MESHES();
+  int fitted = 0;
+  for (const auto& path : test::shared_mesh_files()) {
+    LoadedMesh m;
+    try {
+      m = load_mesh(path);
+    } catch (const InputError&) {
+      continue;  // refused without --repair (tests/test_cli_shared_meshes.cpp)
+    }
+    const std::string name = path.filename().string();
+    if (name == "soup.stl") {
+      EXPECT_THROW(fit_vertex_jets(m.mesh), InputError) << name;
+      continue;
+    }
+    SCOPED_TRACE(name);
+    const Jets jets = fit_vertex_jets(m.mesh);
+    for (Index v = 0; v < m.mesh.num_vertices(); ++v) {
+      const VertexJet& j = jets.vertex[v];
+      EXPECT_EQ(j.valid, !m.mesh.is_isolated_vertex(v)) << v;
+      if (!j.valid) continue;
+      ASSERT_TRUE(std::isfinite(j.k1) && std::isfinite(j.k2) && is_finite(j.normal) && is_finite(j.origin) &&
+                  is_finite(j.dir1))
+          << "vertex " << v;
+      ASSERT_NEAR(norm(j.normal), 1.0, 1e-12) << v;
+    }
+    const ReconstructedSurface S(m.mesh, jets);
+    for (Index f = 0; f < m.mesh.num_faces(); ++f) {
+      const PatchPoint P = S.evaluate(f, 1.0 / 3, 1.0 / 3);
+      ASSERT_TRUE(is_finite(P.X) && is_finite(P.N) && std::isfinite(P.K)) << "face " << f;
+    }
+    std::printf("%s: %u vertices, %u fallbacks, %u without the normal test, up to %d rings\n", name.c_str(),
+                unsigned(m.mesh.num_vertices()), unsigned(jets.fallbacks), unsigned(jets.unchecked_normals),
+                jets.max_rings);
+    ++fitted;
+  }
+  EXPECT_GE(fitted, 9);
+}
+
 }  // namespace
 }  // namespace gg

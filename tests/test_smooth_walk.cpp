@@ -103,5 +103,64 @@ TEST(SmoothWalk, SphereCirclesConvergeOnTheReconstruction) {
   }
 }
 
+// The torus a = 2, b = 1, regular and irregular grids of 16 to 128 segments: the disk on
+// S_h against the disk on the exact torus from the same start (the exact torus's path is
+// checked against the torus-chart ODE in tests/test_surface_integrator.cpp), final
+// position after T = 5 at fitted order >= 1.8; the axial invariant m rho^2 u' + L sin v
+// (conserved on the exact torus) drifts on S_h by an amount that falls at order >= 1.8 too.
+TEST(SmoothWalk, TorusPathsConvergeOnTheReconstruction) {
+  const Torus torus(2, 1);
+  auto invariant = [&](const Vec3& x, const Vec3& v, double m, double L) {
+    const double rho = std::hypot(x.x, x.y);
+    const double du = (x.x * v.y - x.y * v.x) / (rho * rho);  // d(atan2(y, x))/dt
+    const double sinv = x.z;                                 // b = 1
+    return m * rho * rho * du + L * sinv;
+  };
+  struct Start {
+    Vec3 x, v;
+    double L;
+  };
+  std::vector<Start> starts;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> U(0, 2 * pi);
+  for (int k = 0; k < 3; ++k) {
+    const double u = U(rng), v = U(rng), a = U(rng);
+    const Vec3 x = torus.point(u, v);
+    const Vec3 eu = normalized(torus.point_du(u, v)), ev = normalized(torus.point_dv(u, v));
+    starts.push_back({x, std::cos(a) * eu + std::sin(a) * ev, 0.3 + 0.4 * k});
+  }
+  for (const bool irregular : {false, true}) {
+    std::vector<std::vector<double>> errors(starts.size()), drifts(starts.size());
+    for (const int res : {16, 32, 64, 128}) {
+      const ReconstructedSurface S = ReconstructedSurface::build(generated(torus, res, irregular, 4));
+      for (std::size_t c = 0; c < starts.size(); ++c) {
+        SmoothDiskOptions so;
+        so.spin_momentum = starts[c].L;
+        const SmoothTrajectory exact = integrate_smooth_disk(torus, starts[c].x, starts[c].v, 5.0, so);
+        SmoothWalkOptions o;
+        o.spin_momentum = starts[c].L;
+        o.time = 5.0;
+        o.sample_dt = 0.05;
+        const SmoothWalkResult r = walk_smooth(S, starts[c].x, starts[c].v, o);
+        const double e = norm(r.samples.back().position - exact.samples.back().position);
+        const double J0 = invariant(r.samples.front().position, r.samples.front().velocity, 1, starts[c].L);
+        double drift = 0;
+        for (const SmoothWalkSample& s : r.samples)
+          drift = std::max(drift, std::abs(invariant(s.position, s.velocity, 1, starts[c].L) - J0));
+        errors[c].push_back(e);
+        drifts[c].push_back(drift);
+        std::printf("%s torus %d start %zu: error %.3e, invariant drift %.3e\n", irregular ? "irregular" : "regular",
+                    res, c, e, drift);
+      }
+    }
+    for (std::size_t c = 0; c < starts.size(); ++c) {
+      std::printf("%s start %zu: fitted orders %.2f (position), %.2f (invariant)\n", irregular ? "irregular" : "regular",
+                  c, fitted_slope(errors[c]), fitted_slope(drifts[c]));
+      EXPECT_GE(fitted_slope(errors[c]), 1.8) << c;
+      EXPECT_GE(fitted_slope(drifts[c]), 1.8) << c;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gg
