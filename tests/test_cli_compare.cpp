@@ -1,4 +1,4 @@
-// gyrogauss compare (CLI.md, MODEL.md section 8): the JSON fields, the CSV table, the
+// gyrogauss compare (CLI.md, docs/model.md section 8): the JSON fields, the CSV table, the
 // PNG plot, the error falling under refinement through the CLI, and each bad parameter
 // with its exit code and a message naming it.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Discrete against smooth (MODEL.md section 8): the exact flux quadrature against
+// Discrete against smooth (docs/model.md section 8): the exact flux quadrature against
 // Girard's spherical excess and Gauss-Bonnet, the spin-holonomy definition against
 // closed forms, and the convergence of the face model on icospheres (force and
 // trajectory errors fall under refinement, at measured orders).
@@ -135,7 +135,7 @@ double fitted_order(const std::vector<double>& h, const std::vector<double>& e) 
 
 // Face model on icospheres of levels 2..6. Force: the pointwise error at the centroids
 // has its maximum next to the 12 valence-5 vertices, where Theta_v / A_v does not
-// converge (MODEL.md section 8): the max stays ~0.05 while the area-weighted L2 error
+// converge (docs/model.md section 8): the max stays ~0.05 while the area-weighted L2 error
 // falls at order 1. Trajectory: distance at fixed T falls at a measured order of
 // about 1.4-1.9 (irregular from level to level: which faces the path crosses).
 TEST(Compare, SphereFaceModelConvergesUnderRefinement) {

@@ -1,5 +1,5 @@
 // Convergence studies (studies/converge.h) and the `converge` subcommand (CLI.md).
-// Measured orders are printed; the thresholds below are what MODEL.md section 8 and
+// Measured orders are printed; the thresholds below are what docs/model.md section 8 and
 // issue 7 expect, with the measured values stated next to each.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-// Discrete Gaussian curvature (MODEL.md section 3): Gauss-Bonnet on every mesh we have,
+// Discrete Gaussian curvature (docs/model.md section 3): Gauss-Bonnet on every mesh we have,
 // exact small cases with independently computed answers, precision of corner angles and
 // of nearly flat defects against long-double references, the convergence facts of
-// MODEL.md section 8, and the `curvature` subcommand.
+// docs/model.md section 8, and the `curvature` subcommand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -528,7 +528,7 @@ TEST(VertexAreas, UnknownKindIsAUsageError) {
   EXPECT_EQ(parse_vertex_area_kind("voronoi"), VertexAreaKind::voronoi);
 }
 
-// --- convergence (MODEL.md section 8) ------------------------------------------------
+// --- convergence (docs/model.md section 8) ------------------------------------------------
 
 double mean_edge_length(const HalfedgeMesh& m) { return mesh_info(m).mean_edge_length; }
 

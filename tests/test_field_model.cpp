@@ -1,4 +1,4 @@
-// Field models of MODEL.md section 4: flux conservation (closed meshes and with
+// Field models of docs/model.md section 4: flux conservation (closed meshes and with
 // boundary), the P1 projection M k = mu, corner and interior values, the zero model.
 #include <gtest/gtest.h>
 
@@ -171,7 +171,7 @@ TEST(FieldModel, GalerkinOnAFlatPatchIsZeroAndOnASphereNearOne) {
   const FieldModel flat = FieldModel::build(generated("plane:size=1", 10, true, 1), FieldModelKind::galerkin);
   for (double k : flat.vertex_values()) EXPECT_NEAR(k, 0.0, 1e-12);
   // Unit icosphere: a measured fact, not a wish. At the 12 valence-5 vertices the
-  // barycentric K_v stays ~1.146 under refinement (pointwise non-convergence, MODEL.md
+  // barycentric K_v stays ~1.146 under refinement (pointwise non-convergence, docs/model.md
   // section 8), and the L2 projection does not cure it but rings: k reaches ~1.34 there
   // at every level (levels 2..5 measured: 1.3457, 1.3412, 1.3392, 1.3386), while its
   // area-weighted mean is the total flux over the area, 4 pi / A -> 1.

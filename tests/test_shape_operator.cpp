@@ -1,4 +1,4 @@
-// The shape operator of the analytic surfaces (MODEL.md section 7): S w = D_w n against
+// The shape operator of the analytic surfaces (docs/model.md section 7): S w = D_w n against
 // central differences of the independent normal() along the parametrisation, symmetry,
 // tangency, det S = gaussian_curvature() on the tangent plane, and the sign convention.
 #include <gtest/gtest.h>

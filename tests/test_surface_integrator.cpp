@@ -1,4 +1,4 @@
-// The smooth-disk integrator (MODEL.md sections 1 and 7) against independent forms: the
+// The smooth-disk integrator (docs/model.md sections 1 and 7) against independent forms: the
 // closed-form small circle on a sphere, and on the torus the ODE in (u, v) coordinates
 // with Christoffel symbols (a different stepper, Bulirsch-Stoer), plus the torus's
 // axial invariant m rho^2 u' + L sin v and the speed.
@@ -51,7 +51,7 @@ TEST(SurfaceIntegrator, SphereSmallCircleClosedForm) {
     o.spin_momentum = L;
     o.sample_dt = period / 16;
     const SmoothTrajectory tr = integrate_smooth_disk(sphere, x0, v0, 10 * period, o);
-    const Vec3 C0 = cross(x0, v0) + (L / (m * R)) * x0;  // MODEL.md section 7
+    const Vec3 C0 = cross(x0, v0) + (L / (m * R)) * x0;  // docs/model.md section 7
     double max_err = 0, max_c = 0, max_speed = 0;
     for (const SmoothSample& s : tr.samples) {
       max_err = std::max(max_err, norm(s.position - rotate(x0, pole, omega * s.t)));

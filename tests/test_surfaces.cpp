@@ -1,4 +1,4 @@
-// Analytic surfaces and their mesh generators (MODEL.md section 7): parsing of specs,
+// Analytic surfaces and their mesh generators (docs/model.md section 7): parsing of specs,
 // the exactness of point / normal / curvature / closest point against independent
 // computations, and the topology, orientation and quality of every generated mesh.
 #include <gtest/gtest.h>

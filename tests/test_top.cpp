@@ -1,4 +1,4 @@
-// The heavy symmetric top (MODEL.md sections 1 and 7): quadrature against rigid-body
+// The heavy symmetric top (docs/model.md sections 1 and 7): quadrature against rigid-body
 // integration, the fast-top limit, the exact disk-on-sphere mapping, and turning points
 // from samples.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Lagrange's top from a mesh (MODEL.md section 1; issue 7): the disk walked on icospheres
+// Lagrange's top from a mesh (docs/model.md section 1; issue 7): the disk walked on icospheres
 // of levels 3..6 against the quadrature, for a fast, a looping and a cusped top.
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ TEST(TopStudy, MeshApproachesQuadratureUnderRefinement) {
         EXPECT_LT(d_rate, 1e-2);
         EXPECT_LT(worst, error_level3 / 5.0);
       }
-      // the walk conserves the energy of the disk on the mesh (MODEL.md section 6)
+      // the walk conserves the energy of the disk on the mesh (docs/model.md section 6)
       EXPECT_LT(r.max_relative_energy_error, 1e-9);
       EXPECT_NEAR(gg::norm(r.mesh_final_position), r.disk.radius, 1e-2 * r.disk.radius);
     }

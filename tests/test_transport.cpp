@@ -1,4 +1,4 @@
-// Discrete parallel transport and holonomy (MODEL.md sections 2 and 5): face frames,
+// Discrete parallel transport and holonomy (docs/model.md sections 2 and 5): face frames,
 // the per-halfedge unfolding maps, loop holonomy against angle defects, the enclosed
 // region, and the vertex-based connection. Properties over every mesh built here, every
 // generated surface and every valid mesh in ../shared/meshes.

@@ -150,7 +150,7 @@ TEST(Validate, InwardClosedCube) {
   EXPECT_EQ(counts(r), (std::map<Defect, std::size_t>{{Defect::InwardOrientation, 1}}));
   EXPECT_EQ(r.findings[0].first, "the component of face 12, 12 faces");
   EXPECT_EQ(r.findings[0].describe(), "1 inward-oriented closed component (first: the component of face 12, 12 faces)");
-  // A warning: the paths do not depend on the orientation (MODEL.md section 1).
+  // A warning: the paths do not depend on the orientation (docs/model.md section 1).
   EXPECT_FALSE(r.findings[0].fatal);
   EXPECT_TRUE(r.findings[0].repairable);
   EXPECT_TRUE(r.usable());

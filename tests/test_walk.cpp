@@ -1,4 +1,4 @@
-// The disk's walk across faces (MODEL.md sections 4, 6 and 9), checked against things
+// The disk's walk across faces (docs/model.md sections 4, 6 and 9), checked against things
 // computed here independently of the walk: straight lines and parabolas on flat meshes,
 // the flat development of a cylinder mesh, the sphere's small circle, mirror and
 // orientation symmetries, conservation over 1e6 crossings, the loop holonomy against the
@@ -101,7 +101,7 @@ TEST(InFaceMotion, PhaseIntegralsMatchTheirDefinitionsAndSeries) {
 
 TEST(InFaceMotion, CyclotronMotionSolvesTheOdeAndHasTheDrift) {
   // dv/dt = i omega v + a (finite differences, 1e-6 of the scale), and the guiding
-  // centre drifts at v_d = J a / omega (MODEL.md section 4): after one period the
+  // centre drifts at v_d = J a / omega (docs/model.md section 4): after one period the
   // displacement is v_d T.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-2, 2);
@@ -261,7 +261,7 @@ CircleError sphere_circle_error(int level, double L, unsigned seed) {
   const WalkState start = start_state(sc.surface, p0, v0);
   const Vec3 x0 = sc.surface.position_3d(start), w0 = sc.surface.velocity_3d(start);
   const double alpha = std::atan2(m * speed * R, L);  // cot(alpha) = L / (m v R)
-  // The pole: x cross v + (L / (m R)) x is conserved and points at it (MODEL.md 7).
+  // The pole: x cross v + (L / (m R)) x is conserved and points at it (docs/model.md 7).
   const Vec3 pole = normalized(cross(x0, w0) / R + (L / (m * R)) * x0 / R);
   const double T = 2 * kPi * R * std::sin(alpha) / speed;
   Recorder rec;
@@ -407,7 +407,7 @@ TEST(Walk, InvariantsHoldOverAMillionCrossings) {
     std::printf("%s: |v| drift %.3e, energy drift %.3e, min barycentric %.3e, vertex events %llu, t %.6g\n",
                 gravity ? "gravity" : "no gravity", chk.max_speed_drift, chk.max_energy_drift, chk.min_bary,
                 static_cast<unsigned long long>(r.vertex_events), r.final.t);
-    if (!gravity) EXPECT_LT(chk.max_speed_drift, 1e-10);  // MODEL.md 6: |v| constant
+    if (!gravity) EXPECT_LT(chk.max_speed_drift, 1e-10);  // docs/model.md 6: |v| constant
     EXPECT_LT(chk.max_energy_drift, 1e-10);
     EXPECT_EQ(S.disk().spin_momentum, 0.7);  // L is a parameter: unchanged by construction
     EXPECT_GE(chk.min_bary, -1e-12);

@@ -1,4 +1,4 @@
-// The walk under stress (MODEL.md section 6): the CI version of tools/stress/walk_stress
+// The walk under stress (docs/model.md section 6): the CI version of tools/stress/walk_stress
 // (same meshes, same random starts, same checks: see tools/stress/walk_stress.h for the
 // tolerances and why), the stress meshes' own properties (they do contain what they
 // claim: slivers, needles, valence 3 and 20, a cone and a saddle vertex, and the loader

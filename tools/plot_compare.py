@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plot of `gyrogauss compare --plot`: the mesh and smooth trajectories of each field
 model over the mesh, its faces coloured by the exact Gaussian curvature K of the
-analytic surface (MODEL.md section 8).
+analytic surface (docs/model.md section 8).
 
 usage: plot_compare.py TRAJECTORIES.csv MESH.csv OUT.png [TITLE]
   TRAJECTORIES.csv: field,side,t,x,y,z  (side: mesh | smooth)

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Rebuilds the small generated meshes in meshes/ with the built gyrogauss.
 #   tools/regen-meshes.sh [PATH/TO/gyrogauss]    (default: build/src/gyrogauss)
-# Every mesh is `gyrogauss generate` output (MODEL.md section 7): vertices exactly on
+# Every mesh is `gyrogauss generate` output (docs/model.md section 7): vertices exactly on
 # the analytic surface (written with round-trip precision), outward on closed ones.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)

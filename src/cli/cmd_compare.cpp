@@ -2,7 +2,7 @@
 //     [--field face|linear|vertex|galerkin|all] [--mass M] [--spin-momentum L]
 //     [--axial-inertia IA] [--speed V | --position X,Y,Z --velocity X,Y,Z] [--time T]
 //     [--samples centroids|random] [--flux-levels K] [-o TABLE.csv] [--plot PLOT.png] [--json]
-// The mesh of an analytic surface against the surface itself (MODEL.md section 8):
+// The mesh of an analytic surface against the surface itself (docs/model.md section 8):
 // force field, flux per face, and the walk against the smooth integrator.
 #include <unistd.h>
 

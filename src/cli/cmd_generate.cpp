@@ -1,5 +1,5 @@
 // gyrogauss generate SURFACE --resolution N [--irregular] [--seed S] -o OUT  (CLI.md):
-// a mesh of an analytic surface (MODEL.md section 7), every vertex on the surface.
+// a mesh of an analytic surface (docs/model.md section 7), every vertex on the surface.
 #include <iostream>
 #include <memory>
 #include <string>

@@ -1,4 +1,4 @@
-// gyrogauss holonomy MESH (--vertex I | --loop FACES.txt) [--json]  (CLI.md; MODEL.md
+// gyrogauss holonomy MESH (--vertex I | --loop FACES.txt) [--json]  (CLI.md; docs/model.md
 // section 5): the transport rotation around the one-ring of a vertex or around a loop
 // of faces, and the angle defect it encloses when the loop bounds a disk.
 #include <charconv>
@@ -97,7 +97,7 @@ void add_holonomy(CLI::App& app, Runner& run) {
   auto args = std::make_shared<HolonomyArgs>();
   auto* sub = app.add_subcommand(
       "holonomy",
-      "Holonomy of the discrete Levi-Civita connection (MODEL.md section 5) around the one-ring of a "
+      "Holonomy of the discrete Levi-Civita connection (docs/model.md section 5) around the one-ring of a "
       "vertex or around a closed loop of faces; for a loop bounding a disk (the side left of travel), "
       "also the enclosed angle defect");
   add_mesh_args(sub, args->mesh);

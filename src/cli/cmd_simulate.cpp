@@ -249,7 +249,7 @@ int run_simulate(const SimulateArgs& a) {
   const WalkSurface surface = WalkSurface::build(m.mesh, field, disk, gravity);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
   const MeshPoint near = closest_point_on_mesh(surface.frames(), position);
-  // The rule (README "The walk"): refuse a start whose distance to its closest point on
+  // The rule (docs/model.md section 6, "Start"): refuse a start whose distance to its closest point on
   // the mesh exceeds 10 bounding-box diagonals, naming the distance and the limit. Not a
   // tighter bound (such as 10% of the diagonal): CLI.md takes "any point near the mesh",
   // and callers pass points on the analytic surface or its bounding sphere, which can lie
@@ -345,7 +345,7 @@ void add_simulate(CLI::App& app, Runner& run) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand(
       "simulate",
-      "Walk the spinning disk across the mesh (MODEL.md section 6): a charge L in the field of the chosen "
+      "Walk the spinning disk across the mesh (docs/model.md section 6): a charge L in the field of the chosen "
       "field model, its spin angle carried by the discrete parallel transport");
   add_mesh_args(sub, args->mesh);
   sub->add_option("--position", args->position,

@@ -146,7 +146,7 @@ void add_top(CLI::App& app, Runner& run) {
   auto a = std::make_shared<TopArgs>();
   auto* sub = app.add_subcommand(
       "top",
-      "Lagrange's heavy symmetric top as the spinning disk on an icosphere (MODEL.md section 1): nutation and "
+      "Lagrange's heavy symmetric top as the spinning disk on an icosphere (docs/model.md section 1): nutation and "
       "precession from the mesh walk beside the rigid-body integration and the classical quadrature");
   sub->add_option("--I1", a->I1, "Transverse moment of inertia about the pivot (> 0)")->required();
   sub->add_option("--I3", a->I3, "Axial moment of inertia (> 0)")->required();

@@ -45,7 +45,7 @@ inline bool is_finite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
 
-// Corner angle between a and b, MODEL.md section 3: atan2(|a x b|, a . b), accurate
+// Corner angle between a and b, docs/model.md section 3: atan2(|a x b|, a . b), accurate
 // near 0 and near pi where acos of a normalised dot product loses half the digits.
 inline double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(norm(cross(a, b)), dot(a, b));

@@ -1,11 +1,11 @@
-// The motion of the disk inside one flat face (MODEL.md sections 4 and 9), in the face's
+// The motion of the disk inside one flat face (docs/model.md sections 4 and 9), in the face's
 // 2D frame (points and vectors as complex numbers, J = multiplication by i). With a
 // constant field B (models face and vertex) and a constant in-plane acceleration a
 // (gravity projected), the cyclotron frequency is omega = L B / m and
 //     v(t) = e^{i omega t} v0 + a t E(omega t)
 //     p(t) = p0 + v0 t E(omega t) + a t^2 F(omega t)
 // with the phase integrals E(x) = (e^{ix} - 1)/(ix) and F(x) = (e^{ix} - 1 - ix)/(ix)^2.
-// This is MODEL.md's v(t) = v_d + R(omega t)(v0 - v_d), v_d = J a / omega, rewritten so
+// This is docs/model.md's v(t) = v_d + R(omega t)(v0 - v_d), v_d = J a / omega, rewritten so
 // that nothing divides by omega: E and F are entire functions evaluated stably for every
 // x (E through sinc, F by its series for small |x|), so omega -> 0 gives the straight line
 // (a = 0) or the parabola continuously.

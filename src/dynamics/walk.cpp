@@ -63,7 +63,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       w.inv_edge_len[i] = 1.0 / w.edge_len[i];
       w.edge_dir[i] = w.edge_len[i] > 0 ? e / w.edge_len[i] : Complex(0, 0);
       diameter = std::max(diameter, w.edge_len[i]);
-      // Corner angle by atan2(|a x b|, a.b) (MODEL.md section 3), in the face plane.
+      // Corner angle by atan2(|a x b|, a.b) (docs/model.md section 3), in the face plane.
       const Complex a = e, b = w.corner[(i + 2) % 3] - w.corner[i];
       const double angle = std::atan2(std::abs(a.real() * b.imag() - a.imag() * b.real()),
                                       a.real() * b.real() + a.imag() * b.imag());
@@ -71,7 +71,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       s.vertex_angle_sum_[mesh.triangle(f)[i]] += angle;
     }
     w.diameter = diameter;
-    // omega = L B_f / m (MODEL.md section 4); the face mean for linear / galerkin too,
+    // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
     // where it is only used as a scale.
     w.cyclotron_frequency = disk.spin_momentum * field.face_mean(f) / disk.mass;
     // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
@@ -154,7 +154,7 @@ inline double half_angle(double n, double d) {
   return std::atan2(n, d);
 }
 
-// Circular arc, omega != 0, no acceleration (MODEL.md section 9). Along edge i with
+// Circular arc, omega != 0, no acceleration (docs/model.md section 9). Along edge i with
 // z = conj(dir_i) v0 and phi = |omega| t:  |omega| d(phi) = |omega| d0 + P sin(phi) +
 // Q (1 - cos(phi)), P = Im z (inward speed), Q = sign(omega) Re z. With s = tan(phi/2):
 //     (|omega| d0 + 2Q) s^2 + 2P s + |omega| d0 = 0,
@@ -498,7 +498,7 @@ unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
   }
   // A straightest direction along one of the corner's edges (r at 0 or at the corner
   // angle, e.g. when beta was clamped): take the face the arc curves into (omega > 0
-  // turns left, MODEL.md section 4), not the one it would leave at once through that
+  // turns left, docs/model.md section 4), not the one it would leave at once through that
   // edge, which would send it straight back into this vertex.
   constexpr double kAlongEdge = 1e-12;  // rad
   const double omega = S.face(h / 3).cyclotron_frequency;
@@ -570,7 +570,7 @@ inline void prefetch_neighbours(const WalkSurface& S, Index f) {
 enum class FaceChange { crossed_edge, passed_vertex, reflected, stopped };
 
 // The disk stands at the exit point on edge e of its face: cross into the neighbour by
-// the edge's transport map (MODEL.md section 5), go straight on through a vertex
+// the edge's transport map (docs/model.md section 5), go straight on through a vertex
 // (Polthier-Schmies), or meet the boundary (stop / reflect). Updates the state and the
 // entry mask (the new face's edges the disk stands on).
 FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOptions& options, unsigned& mask) {
@@ -630,7 +630,7 @@ FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOpti
 
 }  // namespace
 
-// The walk (MODEL.md section 6), one face per iteration: find the exit (section 9), emit
+// The walk (docs/model.md section 6), one face per iteration: find the exit (section 9), emit
 // the samples on the way, move to the exit with psi growing at omega_a (section 4), then
 // leave the face (transport, vertex or boundary).
 WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,

@@ -1,4 +1,4 @@
-// The spinning disk walking across the faces of a mesh (MODEL.md section 6): a charge L
+// The spinning disk walking across the faces of a mesh (docs/model.md section 6): a charge L
 // in the field of a field model (section 4), its spin angle psi carried by the discrete
 // parallel transport (section 5). The walk never sees an exact surface: only the mesh,
 // its face frames and transport maps, and the field model.
@@ -33,7 +33,7 @@
 
 namespace gg {
 
-// What happens at a boundary edge (MODEL.md section 6).
+// What happens at a boundary edge (docs/model.md section 6).
 enum class BoundaryPolicy { stop, reflect };
 // "stop" | "reflect"; anything else is a UsageError.
 BoundaryPolicy parse_boundary_policy(const std::string& name);
@@ -50,7 +50,7 @@ enum class StopReason {
 };
 const char* to_string(StopReason reason);
 
-// The disk (MODEL.md section 1): mass m, axial angular momentum L = I_a omega_a.
+// The disk (docs/model.md section 1): mass m, axial angular momentum L = I_a omega_a.
 struct DiskParameters {
   double mass = 1.0;
   double spin_momentum = 0.0;  // L
@@ -79,7 +79,7 @@ struct WalkOptions {
   double sample_dt = 0.0;
 };
 
-// The disk's state (MODEL.md section 6). position / velocity are in face's 2D frame.
+// The disk's state (docs/model.md section 6). position / velocity are in face's 2D frame.
 struct WalkState {
   Index face = kInvalidIndex;
   Complex position, velocity;
@@ -156,7 +156,7 @@ class WalkSurface {
   double corner_angle(Index h) const { return corner_angle_[h]; }  // at corner h%3 of face h/3
   double vertex_angle_sum(Index v) const { return vertex_angle_sum_[v]; }
 
-  // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (MODEL.md section 6).
+  // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;

@@ -1,4 +1,4 @@
-// Neumaier's compensated sum, for the totals of MODEL.md sections 3 and 4 (Gauss-Bonnet,
+// Neumaier's compensated sum, for the totals of docs/model.md sections 3 and 4 (Gauss-Bonnet,
 // total flux) that add up ~1e6 terms of mixed sign: the result is as if summed in twice
 // the precision, then rounded.
 #pragma once

@@ -23,7 +23,7 @@ constexpr double kPiLo = 1.2246467991473532e-16;
 // Per-vertex accumulators of the face-wise pass, packed so that a corner touches one
 // cache line: the running product re + i im of the vertex's corner rotations, its
 // winding number, and the barycentric area. The angle sum is
-// 2 pi * (winding + [im < 0]) + atan2(im, re) (MODEL.md section 9): each factor turns
+// 2 pi * (winding + [im < 0]) + atan2(im, re) (docs/model.md section 9): each factor turns
 // counter-clockwise by the corner angle in [0, pi], so im going from < 0 to >= 0 is a
 // crossing of the positive real axis, one full turn.
 struct VertexAccumulator {
@@ -50,7 +50,7 @@ struct VertexAccumulator {
 };
 
 // Multiplies the three corner rotations d_i + i c (c = |n_f|, the same sine part for the
-// three corners, MODEL.md section 9) of one face into its vertices' products and adds
+// three corners, docs/model.md section 9) of one face into its vertices' products and adds
 // A_f / 3 to their areas. No normalisation: it would cost a division per face and two
 // roundings per corner, and the argument does not need it.
 inline void scatter_face(const Triangle& t, const FaceGeometry& g, VertexAccumulator* acc) {

@@ -1,11 +1,11 @@
-// Discrete Gaussian curvature, MODEL.md section 3: corner angles, angle defect at
+// Discrete Gaussian curvature, docs/model.md section 3: corner angles, angle defect at
 // interior vertices, boundary turning at boundary vertices (kept apart from curvature),
 // vertex areas (barycentric or mixed Voronoi), the curvature density K_v = Theta_v / A_v
 // and the discrete Gauss-Bonnet balance per connected component.
 //
 // Computed face by face (one pass over the flat triangle array, scattered into vertex
 // sums), never by a per-vertex traversal. The angle sum at a vertex is the argument of
-// the product of its corners' unit complex numbers (MODEL.md section 9) with the winding
+// the product of its corners' unit complex numbers (docs/model.md section 9) with the winding
 // counted exactly, so a nearly flat vertex's defect comes out without cancellation.
 #pragma once
 
@@ -19,7 +19,7 @@ namespace gg {
 
 class Surface;
 
-// How the area of a vertex is measured (MODEL.md section 3).
+// How the area of a vertex is measured (docs/model.md section 3).
 enum class VertexAreaKind {
   barycentric,  // A_v = sum over incident faces of A_f / 3 (default)
   voronoi,      // mixed Voronoi area, Meyer, Desbrun, Schroeder, Barr 2003
@@ -28,14 +28,14 @@ enum class VertexAreaKind {
 VertexAreaKind parse_vertex_area_kind(const std::string& name);
 const char* to_string(VertexAreaKind kind);
 
-// The corner angle theta_i^f of every corner h = 3f + i (MODEL.md section 3), flat, 3F.
+// The corner angle theta_i^f of every corner h = 3f + i (docs/model.md section 3), flat, 3F.
 // Accurate to a few ulps relative for angles near 0 and near pi alike: the sine part is
 // |n_f| taken from the best-conditioned corner (error-free cross product for needles),
 // the cosine part the corner's own dot product.
 std::vector<double> corner_angles(const HalfedgeMesh& mesh);
 
 // Discrete Gauss-Bonnet balance of one connected component or of the whole mesh,
-// MODEL.md section 3: sum_interior Theta_v + sum_boundary kappa_v = 2 pi chi.
+// docs/model.md section 3: sum_interior Theta_v + sum_boundary kappa_v = 2 pi chi.
 struct GaussBonnet {
   double sum_angle_defect = 0;      // sum of Theta_v over interior vertices
   double sum_boundary_turning = 0;  // sum of kappa_v over boundary vertices
@@ -86,7 +86,7 @@ void compute_angle_defect_and_area(const HalfedgeMesh& mesh, AngleDefectAndArea&
 // add up to the total area exactly (up to rounding).
 std::vector<double> mixed_voronoi_areas(const HalfedgeMesh& mesh);
 
-// The extrapolated K at boundary vertices (MODEL.md section 3): for each boundary
+// The extrapolated K at boundary vertices (docs/model.md section 3): for each boundary
 // vertex, sum of Theta_u over interior neighbours u divided by the sum of their A_u
 // (0 if it has none); interior entries are Theta_v / A_v (0 if A_v = 0).
 std::vector<double> curvature_density(const HalfedgeMesh& mesh, const std::vector<std::uint8_t>& boundary,

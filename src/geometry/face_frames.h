@@ -1,4 +1,4 @@
-// Per-face 2D frames (MODEL.md section 2): origin at the face's first vertex, x-axis
+// Per-face 2D frames (docs/model.md section 2): origin at the face's first vertex, x-axis
 // along its first edge p1 - p0, y-axis n_f x e_x. A point or tangent vector of the face
 // is a std::complex<double> (x + i y) in this frame, so a rotation is a unit complex
 // number. In-face computation (the walk, transport) is 2D; 3D comes back through

@@ -1,4 +1,4 @@
-// Per-face corner geometry shared by the curvature kernels (MODEL.md section 3): the
+// Per-face corner geometry shared by the curvature kernels (docs/model.md section 3): the
 // squared edge lengths, each corner's dot product and the face's |n_f| = 2 A_f. A corner
 // angle is atan2(2 A_f, dot_i): the sine part is the same for the three corners and is
 // taken from the best-conditioned corner (the one opposite the longest edge), with an

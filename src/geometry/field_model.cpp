@@ -14,7 +14,7 @@ namespace gg {
 namespace {
 
 // k solving M k = mu over the vertices with positive area (the others get k = 0: an
-// isolated vertex has an empty row). MODEL.md section 4, galerkin.
+// isolated vertex has an empty row). docs/model.md section 4, galerkin.
 std::vector<double> solve_p1_projection(const HalfedgeMesh& mesh, const std::vector<double>& face_area,
                                         const std::vector<double>& vertex_area,
                                         const std::vector<double>& mu) {
@@ -144,7 +144,7 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
 
   AngleDefectAndArea base;
   compute_angle_defect_and_area(mesh, base);
-  // Barycentric K_v, extrapolated at the boundary (MODEL.md sections 3, 4).
+  // Barycentric K_v, extrapolated at the boundary (docs/model.md sections 3, 4).
   const std::vector<double> k =
       curvature_density(mesh, base.boundary, base.angle_defect, base.barycentric_area);
   for (Index v = 0; v < nv; ++v)

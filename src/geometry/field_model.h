@@ -1,4 +1,4 @@
-// The field the disk feels, MODEL.md section 4: each vertex's holonomy Theta_v spread
+// The field the disk feels, docs/model.md section 4: each vertex's holonomy Theta_v spread
 // over its faces, as one of four models selected by name. Every model is stored the same
 // way, for the walk's hot loop: three corner values per face in one flat array
 // (corner_values()[3 f + i] at corner i of face f), the field at barycentric (b0, b1, b2)
@@ -15,7 +15,7 @@
 //             constant in the face: the control that separates field error from
 //             geometry error (reconstruction/surface_fields.h builds it)
 //
-// K_v is always the barycentric density (MODEL.md section 4), so the flux is exact:
+// K_v is always the barycentric density (docs/model.md section 4), so the flux is exact:
 // the vertex measure is mu_v = Theta_v at interior vertices and mu_v = K_v A_v at
 // boundary vertices (K_v extrapolated from the interior, section 3), and for face,
 // linear and galerkin
@@ -60,7 +60,7 @@ class FieldModel {
 
   FieldModelKind kind() const { return kind_; }
   // True for face and vertex: the field is one value per face (the in-face motion is a
-  // circular arc, MODEL.md section 4).
+  // circular arc, docs/model.md section 4).
   bool constant_in_face() const {
     return kind_ != FieldModelKind::linear && kind_ != FieldModelKind::galerkin;
   }

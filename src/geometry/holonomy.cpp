@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Sum of the corner angles at vertex v (MODEL.md section 3, atan2 form). Kept local so
+// Sum of the corner angles at vertex v (docs/model.md section 3, atan2 form). Kept local so
 // that this module does not depend on geometry/curvature.h.
 double vertex_angle_sum(const HalfedgeMesh& mesh, Index v) {
   double sum = 0.0;
@@ -34,7 +34,7 @@ Complex halfedge_midpoint(const FaceFrames& frames, Index h) {
 }
 
 // Total turning of the curve through the midpoints of the crossed edges, straight
-// inside each face (MODEL.md section 5; used to unwrap). Requires entry != exit edge in
+// inside each face (docs/model.md section 5; used to unwrap). Requires entry != exit edge in
 // every face, true for a loop of distinct faces.
 double midpoint_curve_turning(const FaceFrames& frames, const FaceTransport& transport,
                               const std::vector<Index>& crossings, const HalfedgeMesh& mesh) {

@@ -1,5 +1,5 @@
 // Holonomy of closed loops of faces under the discrete Levi-Civita connection
-// (MODEL.md section 5): the composed rotation of the edge maps of geometry/transport.h,
+// (docs/model.md section 5): the composed rotation of the edge maps of geometry/transport.h,
 // and, where the loop bounds a disk, its unwrapped value, the enclosed angle defect.
 //
 // Sign: counter-clockwise positive seen from the normal. A vector carried once around

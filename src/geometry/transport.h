@@ -1,4 +1,4 @@
-// Discrete parallel transport across edges (MODEL.md section 5): the discrete
+// Discrete parallel transport across edges (docs/model.md section 5): the discrete
 // Levi-Civita connection of a triangle mesh. Crossing the interior edge of halfedge
 // h = 3f + i from face f into g = face(twin(h)) unfolds g into the plane of f about the
 // shared edge; the rigid 2D map from f's frame to g's frame is
@@ -39,7 +39,7 @@ class FaceTransport {
   Complex rotation(Index h) const { return rotation_[h]; }
   Complex translation(Index h) const { return translation_[h]; }
   // arg(rotation(h)) in (-pi, pi], precomputed: what a tracked angle (the disk's spin
-  // angle psi of MODEL.md section 6, measured in the face frame) gains at the crossing.
+  // angle psi of docs/model.md section 6, measured in the face frame) gains at the crossing.
   double rotation_angle(Index h) const { return rotation_angle_[h]; }
   // A point of f's frame (the unfolded plane) in g's frame.
   Complex map_point(Index h, Complex p) const { return rotation_[h] * p + translation_[h]; }

@@ -1,4 +1,4 @@
-// The vertex-based discrete connection (MODEL.md section 5, second view, for data on
+// The vertex-based discrete connection (docs/model.md section 5, second view, for data on
 // vertices). Each vertex v gets a tangent space in which the angles of its corners are
 // rescaled to fill a full turn: angle_scale(v) = 2 pi / (sum of its corner angles) for
 // an interior vertex, pi / sum for a boundary vertex (its fan fills a half-plane). The

@@ -1,5 +1,5 @@
 // The engine's hot data structure: a compact halfedge mesh on flat 32-bit index arrays
-// (MODEL.md section 2). The walk hops faces through twin() millions of times a second,
+// (docs/model.md section 2). The walk hops faces through twin() millions of times a second,
 // so the layout is implicit where it can be:
 //   - interior halfedge h = 3f + i belongs to face f = h / 3 and runs from corner i of
 //     the face to corner (i+1) % 3; next and prev are arithmetic;

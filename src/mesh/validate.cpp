@@ -129,7 +129,7 @@ Finding make_finding(Defect d, std::size_t count, std::string first) {
   f.first = std::move(first);
   // Warnings: an unreferenced vertex is harmless; so is an inward closed component, as
   // reversing the orientation reverses n and L together and leaves every path as it is
-  // (MODEL.md section 1). Both are still listed, and repair() fixes them.
+  // (docs/model.md section 1). Both are still listed, and repair() fixes them.
   f.fatal = d != Defect::UnreferencedVertex && d != Defect::InwardOrientation;
   f.repairable = d != Defect::NonFiniteCoordinate && d != Defect::CoordinateOutOfRange &&
                  d != Defect::IndexOutOfRange;

@@ -1,4 +1,4 @@
-// Validation of a triangle soup against what the engine needs (MODEL.md section 2): a
+// Validation of a triangle soup against what the engine needs (docs/model.md section 2): a
 // manifold, consistently oriented triangle mesh with finite coordinates (outward on
 // closed components preferred: inward ones are a warning).
 // Every defect is counted and its first occurrence named. Linear time (flat arrays on
@@ -42,7 +42,7 @@
 //                        of its edges has exactly two faces, consistently oriented) whose
 //                        signed volume sum (p0 x p1) . p2 / 6 is negative. A warning
 //                        (fatal = false): flipping the orientation flips n and L together,
-//                        so paths do not change (MODEL.md section 1); repair() flips it.
+//                        so paths do not change (docs/model.md section 1); repair() flips it.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The embedded smooth-disk ODE with projection (MODEL.md sections 1, 7): see the header.
+// The embedded smooth-disk ODE with projection (docs/model.md sections 1, 7): see the header.
 #include "smooth/surface_integrator.h"
 
 #include <algorithm>
@@ -47,7 +47,7 @@ SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& 
   const Vec3 n = surface.normal(q);
   const Vec3 vt = v - dot(v, n) * n;
   const double K = surface.gaussian_curvature(q);
-  const Vec3 jv = cross(n, vt);  // J v, MODEL.md section 1
+  const Vec3 jv = cross(n, vt);  // J v, docs/model.md section 1
   const Vec3 g_t = o.gravity - dot(o.gravity, n) * n;
   const double lorentz = o.spin_momentum * K / o.mass;
   const Vec3 a = -surface.second_fundamental_form(q, vt) * n + lorentz * jv + g_t;
@@ -89,7 +89,7 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
     Vec3 v{s[3], s[4], s[5]};
     v -= dot(v, n) * n;
     if (o.keep_energy) {
-      // m |v|^2 / 2 - m g . x constant (MODEL.md section 6).
+      // m |v|^2 / 2 - m g . x constant (docs/model.md section 6).
       const double target2 = speed2_0 + 2 * dot(o.gravity, x - x0);
       const double now = norm(v);
       if (target2 > 0 && now > 0) v *= std::sqrt(target2) / now;

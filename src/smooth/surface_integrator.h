@@ -1,4 +1,4 @@
-// The smooth spinning disk on an analytic surface (MODEL.md sections 1 and 7): the ODE
+// The smooth spinning disk on an analytic surface (docs/model.md sections 1 and 7): the ODE
 // m D_t v = L K J v + m g_tangential as a constrained ODE embedded in R^3,
 //   x' = v,
 //   v' = -II(v, v) n + (L K / m) n x v + (g - (g . n) n),
@@ -33,7 +33,7 @@ namespace gg {
 
 struct SmoothDiskOptions {
   double mass = 1.0;           // m
-  double spin_momentum = 0.0;  // L (MODEL.md section 1)
+  double spin_momentum = 0.0;  // L (docs/model.md section 1)
   Vec3 gravity{};              // g; potential -m g . x
   // Error control of the stepper per step: |err_i| <= abs + rel * |x_i| (Odeint's
   // default weighting of state and derivative). 1e-12 / 1e-12 is below the 1e-10 the

@@ -1,5 +1,5 @@
 // Heavy symmetric top: quadrature, rigid-body integration, and the disk on a sphere
-// (MODEL.md sections 1 and 7; paper section 2.3).
+// (docs/model.md sections 1 and 7; paper section 2.3).
 #include "smooth/top.h"
 
 #include <algorithm>

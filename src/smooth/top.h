@@ -1,5 +1,5 @@
 // The heavy symmetric top (Lagrange top) and its exact incarnation as a spinning disk on a
-// sphere (MODEL.md sections 1 and 7; paper section 2.3). Independent of any mesh.
+// sphere (docs/model.md sections 1 and 7; paper section 2.3). Independent of any mesh.
 //
 //   LagrangeTop            the top's parameters and initial Euler-angle state
 //   top_quadrature()       the classical quadrature of u'^2 = f(u), u = cos(theta)
@@ -21,7 +21,7 @@
 namespace gg {
 
 // A heavy symmetric top: moments about the pivot, mass, pivot-to-CoM distance, gravity,
-// spin, and the initial axis state (MODEL.md section 1).
+// spin, and the initial axis state (docs/model.md section 1).
 struct LagrangeTop {
   double I1 = 1.0;      // transverse moment of inertia about the pivot
   double I3 = 1.0;      // axial moment of inertia
@@ -95,7 +95,7 @@ TopEulerResult integrate_top_euler(const LagrangeTop& top, double t_end,
 // top_quadrature does, or for t_end < 0 or fewer than 4 points per period.
 std::vector<TopEulerState> top_quadrature_track(const LagrangeTop& top, double t_end, int points_per_period);
 
-// The disk on a sphere that is the top (MODEL.md section 1).
+// The disk on a sphere that is the top (docs/model.md section 1).
 struct TopDisk {
   double radius = 1.0;         // R = I1 / (M l)
   double mass = 1.0;           // m = M^2 l^2 / I1

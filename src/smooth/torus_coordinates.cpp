@@ -1,4 +1,4 @@
-// The smooth-disk ODE in the torus's (u, v) chart (MODEL.md section 7): see the header.
+// The smooth-disk ODE in the torus's (u, v) chart (docs/model.md section 7): see the header.
 #include "smooth/torus_coordinates.h"
 
 #include <array>

@@ -1,4 +1,4 @@
-// A second, independent form of the smooth-disk ODE (MODEL.md sections 1, 7) on the
+// A second, independent form of the smooth-disk ODE (docs/model.md sections 1, 7) on the
 // torus ((a + b cos v) cos u, (a + b cos v) sin u, b sin v), for cross-checks of the
 // embedded integrator: the ODE in the (u, v) chart with the Christoffel symbols of the
 // metric rho^2 du^2 + b^2 dv^2 (rho = a + b cos v),

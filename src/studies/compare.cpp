@@ -1,4 +1,4 @@
-// Discrete against smooth, MODEL.md section 8: see compare.h.
+// Discrete against smooth, docs/model.md section 8: see compare.h.
 #include "studies/compare.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Discrete against smooth (MODEL.md section 8): on a mesh generated from an analytic
+// Discrete against smooth (docs/model.md section 8): on a mesh generated from an analytic
 // surface, the force field of each field model against the exact L |v| K, the flux per
 // face against the exact integral of K over the face's projection onto the surface, and
 // the walk (dynamics/walk.h) against the smooth integrator (smooth/surface_integrator.h)

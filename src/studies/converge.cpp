@@ -1,4 +1,4 @@
-// Convergence studies, MODEL.md section 8 (see converge.h).
+// Convergence studies, docs/model.md section 8 (see converge.h).
 #include "studies/converge.h"
 
 #include <boost/math/quadrature/gauss.hpp>

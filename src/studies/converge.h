@@ -28,7 +28,7 @@ namespace gg {
 class Surface;
 
 enum class ConvergeQuantity {
-  pointwise,   // max_v |K_v - K(closest point)| (geometry/curvature.h), MODEL.md section 3
+  pointwise,   // max_v |K_v - K(closest point)| (geometry/curvature.h), docs/model.md section 3
   weak,        // |sum_v Theta_v phi(v) - integral K phi dA|, phi = weak_test_function
   force,       // area-weighted RMS of L|v|B - L|v|K at face centroids (studies/compare.h)
   trajectory,  // distance mesh walk - smooth path at time T (studies/compare.h)

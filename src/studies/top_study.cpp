@@ -1,4 +1,4 @@
-// Lagrange's top from a mesh (MODEL.md section 1; issue 7).
+// Lagrange's top from a mesh (docs/model.md section 1, "Lagrange's top").
 #include "studies/top_study.h"
 
 #include <cmath>
@@ -116,7 +116,7 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
     r.quadrature_track.phi.push_back(s.phi);
   }
 
-  // The disk on the icosphere of radius R (MODEL.md section 1), outward normal, L = I3 w3.
+  // The disk on the icosphere of radius R (docs/model.md section 1), outward normal, L = I3 w3.
   r.disk = top_as_disk(o.top);
   char spec[64];
   std::snprintf(spec, sizeof spec, "sphere:R=%.17g", r.disk.radius);

@@ -1,4 +1,4 @@
-// Lagrange's top from a mesh (MODEL.md section 1; issue 7): the heavy symmetric top mapped
+// Lagrange's top from a mesh (docs/model.md section 1, "Lagrange's top"): the heavy symmetric top mapped
 // to the spinning disk on an icosphere of radius R = I1 / (M l), walked with gravity on
 // the mesh, its nutation and precession read off the sampled path (turning points of
 // theta = angle of the disk centre from +z), beside the rigid-body integration and the

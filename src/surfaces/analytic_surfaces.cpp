@@ -1,4 +1,4 @@
-// Plane, sphere, torus, cylinder and cone: closed-form closest points (MODEL.md
+// Plane, sphere, torus, cylinder and cone: closed-form closest points (docs/model.md
 // section 7). The ellipsoid is in ellipsoid.cpp, saddle and catenoid (iterative
 // closest points) in minimal_surfaces.cpp.
 #include "surfaces/analytic_surfaces.h"

@@ -1,4 +1,4 @@
-// The concrete analytic surfaces of MODEL.md section 7 and their conventions. Each
+// The concrete analytic surfaces of docs/model.md section 7 and their conventions. Each
 // parametrisation point(u, v) is oriented so that point_du x point_dv points along
 // normal(); angles u are in [0, 2 pi) (periodic).
 //

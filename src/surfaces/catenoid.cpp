@@ -1,4 +1,4 @@
-// The catenoid x^2 + y^2 = c^2 cosh^2(z / c) (MODEL.md section 7), patch |z| <= h/2,
+// The catenoid x^2 + y^2 = c^2 cosh^2(z / c) (docs/model.md section 7), patch |z| <= h/2,
 // with its closest point by Newton iteration in the meridian plane.
 #include <algorithm>
 #include <cmath>

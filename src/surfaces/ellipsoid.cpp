@@ -1,4 +1,4 @@
-// The ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (MODEL.md section 7), with its closest
+// The ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (docs/model.md section 7), with its closest
 // point by bisection on the Lagrange multiplier.
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-// Mesh generators for the analytic surfaces (MODEL.md section 7): icospheres for sphere
+// Mesh generators for the analytic surfaces (docs/model.md section 7): icospheres for sphere
 // and ellipsoid, structured (u, v) grids for torus, cylinder, catenoid, plane and
 // saddle, rings around the apex for the cone; and the seeded jitter of --irregular.
 // Every vertex is computed from the exact parametrisation (or projected exactly onto

@@ -1,4 +1,4 @@
-// The unit icosphere (MODEL.md section 7): icosahedron, each level splitting every face
+// The unit icosphere (docs/model.md section 7): icosahedron, each level splitting every face
 // into four at its edge midpoints, new vertices pushed out onto the unit sphere. Flat
 // arrays and a flat edge -> midpoint table (no tree, no hashing), so level 8 (1.3M faces) takes
 // well under a second.

@@ -1,4 +1,4 @@
-// The saddle z = c x y (a hyperbolic paraboloid, MODEL.md section 7) over
+// The saddle z = c x y (a hyperbolic paraboloid, docs/model.md section 7) over
 // [-size, size]^2, with its closest point by safeguarded Newton iteration.
 #include <algorithm>
 #include <cmath>

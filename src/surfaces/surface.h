@@ -1,4 +1,4 @@
-// Analytic surfaces of MODEL.md section 7 (plane, sphere, ellipsoid, torus, cylinder,
+// Analytic surfaces of docs/model.md section 7 (plane, sphere, ellipsoid, torus, cylinder,
 // cone, saddle, catenoid): exact point, unit normal, Gaussian curvature and closest
 // point, plus mesh generators with every vertex exactly on the surface. The smooth
 // reference (integrators, comparisons) and the generators share these objects.
@@ -51,7 +51,7 @@ class Surface {
   // A characteristic length (radius, size of the patch): the scale for tolerances.
   virtual double scale() const = 0;
 
-  // --- second fundamental form (MODEL.md sections 1, 7) --------------------------------
+  // --- second fundamental form (docs/model.md sections 1, 7) --------------------------------
   // Shape operator S at a point on the surface applied to a vector: S w = D_w n, the
   // derivative of the unit normal field normal() along the tangent part of w (w is
   // first projected onto the tangent plane; the result is tangent). S is the symmetric

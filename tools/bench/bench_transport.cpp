@@ -1,4 +1,4 @@
-// Speed of discrete parallel transport (MODEL.md section 5): one face crossing (point
+// Speed of discrete parallel transport (docs/model.md section 5): one face crossing (point
 // and vector through the halfedge's map, as the walk does), building the maps, and
 // one-ring holonomy.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Face crossings per second of the walk (MODEL.md section 6) on a 1.3M-face icosphere
+// Face crossings per second of the walk (docs/model.md section 6) on a 1.3M-face icosphere
 // (level 8), one core: L = 0 (straightest geodesics), the face model with L != 0
 // (circular arcs), and with gravity (trochoids); the face model also on a 20k-face mesh
 // that fits in cache (the walk turns out compute-bound). In the same run, a naive baseline:

@@ -1,4 +1,4 @@
-// libFuzzer target for the walk (MODEL.md section 6). From the fuzz bytes: a small valid
+// libFuzzer target for the walk (docs/model.md section 6). From the fuzz bytes: a small valid
 // mesh, one of
 //   - a generated surface (sphere, torus, cone, saddle, cylinder, plane; regular or
 //     irregular) at a low resolution,

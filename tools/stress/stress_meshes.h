@@ -1,4 +1,4 @@
-// Meshes that stress the walk (MODEL.md section 6), built in code: slivers (a corner
+// Meshes that stress the walk (docs/model.md section 6), built in code: slivers (a corner
 // angle of ~1e-7..1e-5 rad), needles (one edge ~1e-6..1e-4 of the others), vertices of
 // valence 3 (a point inserted in a face) and 20 (the poles below), a cone apex (positive
 // angle defect) and a saddle vertex (negative defect), closed so that walks never end at

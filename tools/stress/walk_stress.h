@@ -1,4 +1,4 @@
-// The walk stress run (MODEL.md section 6), shared by tools/stress/walk_stress.cpp (the
+// The walk stress run (docs/model.md section 6), shared by tools/stress/walk_stress.cpp (the
 // long run) and tests/test_walk_stress.cpp (the CI run): random starts on the meshes of
 // stress_meshes.h for every field model, each walked a fixed number of crossings while a
 // sample sink checks, at every crossing, the walk's invariants:
