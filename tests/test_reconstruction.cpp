@@ -35,8 +35,8 @@ struct JetError {
   double max_H = 0;        // max |H_jet - H|
 };
 
-JetError jet_error(const HalfedgeMesh& mesh, const Surface& surface, int degree) {
-  const Jets jets = fit_vertex_jets(mesh, {degree});
+JetError jet_error(const HalfedgeMesh& mesh, const Surface& surface, int degree, JetFitter fitter = JetFitter::own) {
+  const Jets jets = fit_vertex_jets(mesh, {degree, 1, fitter});
   JetError e;
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
     const VertexJet& j = jets.vertex[v];
@@ -72,6 +72,36 @@ TEST(Jets, PointwiseOrderOnJitteredTori) {
     std::printf("torus jittered degree %d: max |dK| %.3e -> %.3e (order %.2f), max |dH| %.3e -> %.3e\n", degree,
                 e64.max, e128.max, order(e64.max, e128.max), e64.max_H, e128.max_H);
     EXPECT_GE(order(e64.max, e128.max), 1.8) << "degree " << degree;
+  }
+}
+
+// The two fitters (ours in the vertex-normal frame, CGAL's in the PCA frame, on the same
+// neighbourhoods) agree to within their own errors against the exact K, and converge at
+// the same order, on a jittered torus and an irregular icosphere.
+TEST(Jets, OwnFitterAgreesWithCgal) {
+  struct Case {
+    const char* spec;
+    int coarse, fine;
+  };
+  for (const Case c : {Case{"torus:a=2,b=1", 32, 64}, Case{"sphere:R=1", 3, 4}}) {
+    auto surface = parse_surface(c.spec);
+    for (const int degree : {3, 4}) {
+      double own[2], cgal[2];
+      for (int k = 0; k < 2; ++k) {
+        const HalfedgeMesh mesh = generated(c.spec, k ? c.fine : c.coarse, true, 2);
+        own[k] = jet_error(mesh, *surface, degree).max;
+        cgal[k] = jet_error(mesh, *surface, degree, JetFitter::cgal).max;
+        const Jets a = fit_vertex_jets(mesh, {degree, 1, JetFitter::own});
+        const Jets b = fit_vertex_jets(mesh, {degree, 1, JetFitter::cgal});
+        double diff = 0;
+        for (Index v = 0; v < mesh.num_vertices(); ++v)
+          diff = std::max(diff, std::abs(a.vertex[v].gaussian_curvature() - b.vertex[v].gaussian_curvature()));
+        std::printf("%s degree %d: max |K_own - K| %.3e, |K_cgal - K| %.3e, |K_own - K_cgal| %.3e\n", c.spec, degree,
+                    own[k], cgal[k], diff);
+        EXPECT_LT(diff, own[k] + cgal[k]) << c.spec << " degree " << degree;
+      }
+      EXPECT_NEAR(order(own[0], own[1]), order(cgal[0], cgal[1]), 0.7) << c.spec << " degree " << degree;
+    }
   }
 }
 

@@ -145,6 +145,8 @@ void add_jet_options(CLI::App* sub, JetArgs& args) {
                   "reconstructed surface\")");
   sub->add_option("--jet-rings", args.rings,
                   "Smallest ring neighbourhood of a jet fit, 1 (default) to 6; larger smooths a noisy scan");
+  sub->add_option("--jet-fitter", args.fitter,
+                  "own (default: QR in the vertex-normal frame) or cgal (CGAL's Monge_via_jet_fitting, ~20x slower)");
 }
 
 JetOptions parse_jet_args(const JetArgs& args) {
@@ -153,6 +155,7 @@ JetOptions parse_jet_args(const JetArgs& args) {
   if (args.rings < 1 || args.rings > kMaxJetRings)
     throw UsageError("--jet-rings must be in 1.." + std::to_string(kMaxJetRings) + ", not " + std::to_string(args.rings));
   o.min_rings = args.rings;
+  o.fitter = parse_jet_fitter(args.fitter);
   return o;
 }
 

@@ -52,10 +52,10 @@ bool names_mesh_file(const std::string& positional);
 // without one is a UsageError.
 std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
 
-// --jet-degree D and --jet-rings K of the commands that fit jets (docs/model.md, "The
+// --jet-degree D, --jet-rings K and --jet-fitter own|cgal of the commands that fit jets (docs/model.md, "The
 // reconstructed surface"), and their parsing (UsageError for values out of range).
 struct JetArgs {
-  std::string degree = "4";
+  std::string degree = "4", fitter = "own";
   int rings = 1;
 };
 void add_jet_options(CLI::App* sub, JetArgs& args);

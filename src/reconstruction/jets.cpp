@@ -1,5 +1,5 @@
-// Vertex jets by CGAL's Monge_via_jet_fitting: see jets.h. The only file of the
-// reconstruction that includes CGAL.
+// Vertex jets, by our fitter or CGAL's Monge_via_jet_fitting: see jets.h. The only file
+// of the reconstruction that includes CGAL.
 #include "reconstruction/jets.h"
 
 #include <CGAL/Monge_via_jet_fitting.h>
@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/error.h"
+#include "reconstruction/jet_fit.h"
 
 namespace gg {
 
@@ -81,12 +83,24 @@ struct FitAttempt {
   int points = 0;
 };
 
-// One fit of degree d on the given points (first = the vertex); fills jet on success.
-FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_normal, double min_agreement,
-                   VertexJet& jet) {
+// Fills the vertex-side fields of a jet (k1 >= k2 and their directions).
+void set_curvatures(double k1, double k2, const Vec3& e1, const Vec3& e2, VertexJet& jet) {
+  if (k1 >= k2) {
+    jet.k1 = k1, jet.k2 = k2, jet.dir1 = e1, jet.dir2 = e2;
+  } else {
+    jet.k1 = k2, jet.k2 = k1, jet.dir1 = e2, jet.dir2 = e1;
+  }
+}
+
+// One fit of degree d by CGAL on the given points (first = the vertex).
+FitAttempt try_fit_cgal(const std::vector<Vec3>& pts, int d, const Vec3& mesh_normal, double min_agreement,
+                        VertexJet& jet) {
   FitAttempt at;
-  at.points = int(points.size());
+  at.points = int(pts.size());
   if (at.points < needed_points(d)) return at;
+  std::vector<Point3> points;
+  points.reserve(pts.size());
+  for (const Vec3& p : pts) points.emplace_back(p.x, p.y, p.z);
   Fitting fitting;
   Fitting::Monge_form monge = fitting(points.begin(), points.end(), std::size_t(d), std::size_t(d));
   at.condition = fitting.condition_number();
@@ -103,38 +117,55 @@ FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_no
   for (const double x : c)
     if (!std::isfinite(x)) return at;
   const Kernel::Point_3 o = monge.origin();
-  jet.origin = {o.x(), o.y(), o.z()};
+  jet.origin = jet.point = {o.x(), o.y(), o.z()};
   jet.d1 = to_vec(monge.maximal_principal_direction());
   jet.d2 = to_vec(monge.minimal_principal_direction());
-  jet.normal = n;
-  if (!is_finite(jet.origin) || !is_finite(jet.d1) || !is_finite(jet.d2) || !is_finite(jet.normal)) return at;
-  jet.a.fill(0.0);
-  jet.a[0] = c[0] / 2;
-  jet.a[2] = c[1] / 2;
+  jet.axis = jet.normal = n;
+  if (!is_finite(jet.origin) || !is_finite(jet.d1) || !is_finite(jet.d2) || !is_finite(jet.axis)) return at;
+  jet.c.fill(0.0);
+  jet.c[3] = c[0] / 2;
+  jet.c[5] = c[1] / 2;
   if (d >= 3) {
-    jet.a[3] = c[2] / 6;
-    jet.a[4] = c[3] / 2;
-    jet.a[5] = c[4] / 2;
-    jet.a[6] = c[5] / 6;
+    jet.c[6] = c[2] / 6;
+    jet.c[7] = c[3] / 2;
+    jet.c[8] = c[4] / 2;
+    jet.c[9] = c[5] / 6;
   }
   if (d >= 4) {
-    jet.a[7] = c[6] / 24;
-    jet.a[8] = c[7] / 6;
-    jet.a[9] = c[8] / 4;
-    jet.a[10] = c[9] / 6;
-    jet.a[11] = c[10] / 24;
+    jet.c[10] = c[6] / 24;
+    jet.c[11] = c[7] / 6;
+    jet.c[12] = c[8] / 4;
+    jet.c[13] = c[9] / 6;
+    jet.c[14] = c[10] / 24;
   }
-  // Our principal curvatures are minus CGAL's (S w = D_w n; see jets.h), ordered k1 >= k2.
-  double k1 = -c[0], k2 = -c[1];
-  Vec3 e1 = jet.d1, e2 = jet.d2;
-  if (k1 < k2) {
-    std::swap(k1, k2);
-    std::swap(e1, e2);
-  }
-  jet.k1 = k1;
-  jet.k2 = k2;
-  jet.dir1 = e1;
-  jet.dir2 = e2;
+  // Our principal curvatures are minus CGAL's (S w = D_w n; see jets.h).
+  set_curvatures(-c[0], -c[1], jet.d1, jet.d2, jet);
+  jet.degree = std::uint8_t(d);
+  jet.points = std::uint16_t(std::min(at.points, 65535));
+  jet.condition = at.condition;
+  at.ok = true;
+  return at;
+}
+
+// One fit of degree d by our fitter (reconstruction/jet_fit.h).
+FitAttempt try_fit_own(const std::vector<Vec3>& pts, int d, const Vec3& mesh_normal, double min_agreement,
+                       VertexJet& jet) {
+  FitAttempt at;
+  at.points = int(pts.size());
+  if (at.points < needed_points(d)) return at;
+  const JetFit f = fit_jet(pts, d, mesh_normal);
+  at.condition = f.ok ? f.condition : std::numeric_limits<double>::infinity();
+  if (!f.ok || !(at.condition <= kMaxJetCondition)) return at;
+  at.normal_agreement = dot(f.normal, mesh_normal);
+  if (!(at.normal_agreement >= min_agreement)) return at;
+  jet.origin = f.origin;
+  jet.d1 = f.d1;
+  jet.d2 = f.d2;
+  jet.axis = f.n;
+  jet.c = f.c;
+  jet.point = f.point;
+  jet.normal = f.normal;
+  set_curvatures(f.k1, f.k2, f.dir1, f.dir2, jet);
   jet.degree = std::uint8_t(d);
   jet.points = std::uint16_t(std::min(at.points, 65535));
   jet.condition = at.condition;
@@ -145,19 +176,26 @@ FitAttempt try_fit(const std::vector<Point3>& points, int d, const Vec3& mesh_no
 }  // namespace
 
 VertexJet::Height VertexJet::height(double u, double v) const {
-  const auto& c = a;
+  // c00 c10 c01 | c20 c11 c02 | c30 c21 c12 c03 | c40 c31 c22 c13 c04
   const double uu = u * u, vv = v * v, uv = u * v;
   Height r;
-  r.h = c[0] * uu + c[1] * uv + c[2] * vv + c[3] * uu * u + c[4] * uu * v + c[5] * u * vv + c[6] * vv * v +
-        c[7] * uu * uu + c[8] * uu * uv + c[9] * uu * vv + c[10] * uv * vv + c[11] * vv * vv;
-  r.hu = 2 * c[0] * u + c[1] * v + 3 * c[3] * uu + 2 * c[4] * uv + c[5] * vv + 4 * c[7] * uu * u +
-         3 * c[8] * uu * v + 2 * c[9] * u * vv + c[10] * vv * v;
-  r.hv = c[1] * u + 2 * c[2] * v + c[4] * uu + 2 * c[5] * uv + 3 * c[6] * vv + c[8] * uu * u +
-         2 * c[9] * uu * v + 3 * c[10] * u * vv + 4 * c[11] * vv * v;
-  r.huu = 2 * c[0] + 6 * c[3] * u + 2 * c[4] * v + 12 * c[7] * uu + 6 * c[8] * uv + 2 * c[9] * vv;
-  r.huv = c[1] + 2 * c[4] * u + 2 * c[5] * v + 3 * c[8] * uu + 4 * c[9] * uv + 3 * c[10] * vv;
-  r.hvv = 2 * c[2] + 2 * c[5] * u + 6 * c[6] * v + 2 * c[9] * uu + 6 * c[10] * uv + 12 * c[11] * vv;
+  r.h = c[0] + c[1] * u + c[2] * v + c[3] * uu + c[4] * uv + c[5] * vv + c[6] * uu * u + c[7] * uu * v +
+        c[8] * u * vv + c[9] * vv * v + c[10] * uu * uu + c[11] * uu * uv + c[12] * uu * vv + c[13] * uv * vv +
+        c[14] * vv * vv;
+  r.hu = c[1] + 2 * c[3] * u + c[4] * v + 3 * c[6] * uu + 2 * c[7] * uv + c[8] * vv + 4 * c[10] * uu * u +
+         3 * c[11] * uu * v + 2 * c[12] * u * vv + c[13] * vv * v;
+  r.hv = c[2] + c[4] * u + 2 * c[5] * v + c[7] * uu + 2 * c[8] * uv + 3 * c[9] * vv + c[11] * uu * u +
+         2 * c[12] * uu * v + 3 * c[13] * u * vv + 4 * c[14] * vv * v;
+  r.huu = 2 * c[3] + 6 * c[6] * u + 2 * c[7] * v + 12 * c[10] * uu + 6 * c[11] * uv + 2 * c[12] * vv;
+  r.huv = c[4] + 2 * c[7] * u + 2 * c[8] * v + 3 * c[11] * uu + 4 * c[12] * uv + 3 * c[13] * vv;
+  r.hvv = 2 * c[5] + 2 * c[8] * u + 6 * c[9] * v + 2 * c[12] * uu + 6 * c[13] * uv + 12 * c[14] * vv;
   return r;
+}
+
+JetFitter parse_jet_fitter(const std::string& name) {
+  if (name == "own") return JetFitter::own;
+  if (name == "cgal") return JetFitter::cgal;
+  throw UsageError("unknown --jet-fitter '" + name + "' (expected own or cgal)");
 }
 
 int parse_jet_degree(const std::string& text) {
@@ -177,7 +215,8 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
   jets.degree = options.degree;
   jets.vertex.resize(mesh.num_vertices());
   RingCollector rings(mesh);
-  std::vector<Point3> points;
+  std::vector<Vec3> points;
+  const auto try_fit = options.fitter == JetFitter::cgal ? try_fit_cgal : try_fit_own;
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
     if (mesh.is_isolated_vertex(v)) continue;
     VertexJet& jet = jets.vertex[v];
@@ -197,10 +236,7 @@ Jets fit_vertex_jets(const HalfedgeMesh& mesh, const JetOptions& options) {
       while (rings.rings() < options.min_rings && more) more = rings.grow();
       for (;;) {
         points.clear();
-        for (const Index w : rings.vertices()) {
-          const Vec3& p = mesh.position(w);
-          points.emplace_back(p.x, p.y, p.z);
-        }
+        for (const Index w : rings.vertices()) points.push_back(mesh.position(w));
         last = try_fit(points, d, n, min_agreement, jet);
         last_rings = rings.rings();
         if (last.ok) return true;

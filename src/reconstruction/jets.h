@@ -1,28 +1,32 @@
-// Osculating jets at the vertices of a mesh (docs/model.md, "The reconstructed surface"):
-// at each vertex, a polynomial height function of degree d (2, 3 or 4; default 4) fitted by
-// least squares to the vertex and a ring neighbourhood of it (Cazals & Pouget 2005, CGAL's
-// Monge_via_jet_fitting), expressed in its Monge frame: origin o (the fitted point, near the
-// vertex), unit normal n oriented like the mesh, principal directions d1, d2 with
-// (d1, d2, n) direct, and the surface near the vertex is
-//     o + u d1 + v d2 + h(u, v) n,   h = sum_{2 <= i+j <= d} a_ij u^i v^j.
+// Osculating jets at the vertices of a mesh (docs/model.md section 10): at each vertex, a
+// polynomial height function of degree d (2, 3 or 4; default 4) fitted by least squares
+// to the vertex and a ring neighbourhood of it (Cazals & Pouget 2005). Two fitters give
+// the same kind of jet:
+//   - ours (default, reconstruction/jet_fit.h): the frame of the vertex and its mesh
+//     normal, constant and linear terms in the polynomial, Householder QR; ~20x faster;
+//   - CGAL's Monge_via_jet_fitting (`--jet-fitter cgal`): the PCA frame, re-expressed in
+//     the Monge frame (no constant or linear terms); the cross-check.
+// Either way the jet is a frame (origin o, unit d1, d2, axis a, right-handed) and
+//     o + u d1 + v d2 + h(u, v) a,   h = sum_{i+j <= d} c_ij u^i v^j,
+// plus what it says at the vertex: the fitted point, the unit normal there (oriented
+// like the mesh), principal curvatures and directions, K, H.
 //
 // Sign convention of the curvatures, the same as Surface::shape_operator (S w = D_w n):
-// a sphere with outward normal has principal curvatures +1/R, H = +1/R, K = 1/R^2. In the
-// Monge form h = -(k1 u^2 + k2 v^2) / 2 + ..., i.e. a_20 = -k(d1) / 2, a_02 = -k(d2) / 2.
+// a sphere with outward normal has principal curvatures +1/R, H = +1/R, K = 1/R^2.
 //
 // The neighbourhood: the k-ring of the vertex from k = min_rings (default 1), grown one
 // ring at a time up to kMaxJetRings until the fit is well posed: at least 5/4 as many
 // points as the jet has coefficients (19 for degree 4: the 2-ring of a valence-6 vertex,
-// the 3-ring at valence 5; 13 for degree 3: the 2-ring), and a condition number of the (preconditioned) least-squares matrix at most
-// kMaxJetCondition. A fit whose normal turns more than 60 degrees from the mesh's vertex
-// normal (a neighbourhood that wraps round a thin part) is not well posed either. Where no
-// well-posed fit of degree d exists, the next lower degree is tried (down to 2) and the
-// vertex is counted as a fallback. Last resort, where the mesh folds back on itself (a
-// region too coarse for its curvature, where the vertex normal means little): degree 2
-// without the normal test, flagged unchecked_normal. Where not even that exists (too few
-// points, or all of them nearly on a line), fit_vertex_jets throws InputError naming the
-// vertex. Boundary vertices use their one-sided rings and are
-// flagged. Isolated vertices (no face) get no jet (valid = false).
+// the 3-ring at valence 5; 13 for degree 3: the 2-ring), a condition number of the
+// (preconditioned) least-squares matrix at most kMaxJetCondition, and a fitted normal
+// within 60 degrees of the mesh's vertex normal (a neighbourhood that wraps round a thin
+// part fails that). Where no well-posed fit of degree d exists, the next lower degree is
+// tried (down to 2) and the vertex is counted as a fallback. Last resort, where the mesh
+// folds back on itself (a region too coarse for its curvature, where the vertex normal
+// means little): degree 2 without the normal test, flagged unchecked_normal. Where not
+// even that exists (too few points, or all of them nearly on a line), fit_vertex_jets
+// throws InputError naming the vertex. Boundary vertices use their one-sided rings and
+// are flagged. Isolated vertices (no face) get no jet (valid = false).
 #pragma once
 
 #include <array>
@@ -36,15 +40,21 @@
 namespace gg {
 
 inline constexpr int kMaxJetRings = 6;
-// Bound on the condition number of the preconditioned Vandermonde matrix. On clean meshes
-// (icospheres, tori, the shared scans) the fits measure 3 to 300; a near-degenerate
-// neighbourhood (all points on a line, a needle fan) gives 1e8 and more.
+// Bound on the condition number of the preconditioned Vandermonde matrix (ours: kappa_F,
+// which is at most 15 times CGAL's kappa_2). On clean meshes the fits measure 10 to 1e3;
+// a near-degenerate neighbourhood (all points on a line, a needle fan) gives 1e8 and more.
 inline constexpr double kMaxJetCondition = 1e6;
+
+enum class JetFitter { own, cgal };
 
 struct JetOptions {
   int degree = 4;     // 2, 3 or 4
   int min_rings = 1;  // the neighbourhood starts at this many rings (1..kMaxJetRings); more smooths noise
+  JetFitter fitter = JetFitter::own;
 };
+
+// "own" | "cgal"; anything else is a UsageError.
+JetFitter parse_jet_fitter(const std::string& name);
 
 struct VertexJet {
   bool valid = false;     // false only for isolated vertices
@@ -54,12 +64,15 @@ struct VertexJet {
   std::uint8_t degree = 0, rings = 0;
   std::uint16_t points = 0;
   double condition = 0;
-  Vec3 origin, d1, d2, normal;
-  // a_ij of h(u, v) for 2 <= i + j <= 4 (zero above the degree), in the order
-  // a20 a11 a02  a30 a21 a12 a03  a40 a31 a22 a13 a04.
-  std::array<double, 12> a{};
-  // Principal curvatures at the origin, k1 >= k2 (the sign convention above), their
+  // The frame of the height function.
+  Vec3 origin, d1, d2, axis;
+  // c_ij of h(u, v), in the order c00 c10 c01 c20 c11 c02 c30 c21 c12 c03 c40 c31 c22 c13
+  // c04 (zero above the degree).
+  std::array<double, 15> c{};
+  // At the vertex: the fitted point (h above the origin), the unit normal there (oriented
+  // like the mesh), principal curvatures k1 >= k2 (the sign convention above), their
   // directions, K = k1 k2 and H = (k1 + k2) / 2.
+  Vec3 point, normal;
   double k1 = 0, k2 = 0;
   Vec3 dir1, dir2;
   double gaussian_curvature() const { return k1 * k2; }

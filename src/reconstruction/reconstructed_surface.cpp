@@ -99,7 +99,7 @@ Vec3 ReconstructedSurface::vertex_point(Index v) const {
   const VertexJet& j = jets_.vertex[v];
   const Vec3 r = positions_[v] - j.origin;
   const double h = j.height(dot(r, j.d1), dot(r, j.d2)).h;
-  return positions_[v] + (h - dot(r, j.normal)) * j.normal;
+  return positions_[v] + (h - dot(r, j.axis)) * j.axis;
 }
 
 PatchPoint ReconstructedSurface::evaluate(Index f, double b1, double b2) const {
@@ -132,15 +132,15 @@ PatchPoint ReconstructedSurface::evaluate(Index f, double b1, double b2) const {
     for (int a = 0; a < 2; ++a) {
       al[a] = dot(E[a], j.d1);
       be[a] = dot(E[a], j.d2);
-      da[a] = h.hu * al[a] + h.hv * be[a] - dot(E[a], j.normal);
+      da[a] = h.hu * al[a] + h.hv * be[a] - dot(E[a], j.axis);
     }
-    const double delta = h.h - dot(r, j.normal);
-    D += (w * delta) * j.normal;
+    const double delta = h.h - dot(r, j.axis);
+    D += (w * delta) * j.axis;
     for (int a = 0; a < 2; ++a) {
-      Da[a] += (wa[a] * delta + w * da[a]) * j.normal;
+      Da[a] += (wa[a] * delta + w * da[a]) * j.axis;
       for (int b = a; b < 2; ++b) {
         const double dab = h.huu * al[a] * al[b] + h.huv * (al[a] * be[b] + al[b] * be[a]) + h.hvv * be[a] * be[b];
-        Dab[a][b] += (wab[a][b] * delta + wa[a] * da[b] + wa[b] * da[a] + w * dab) * j.normal;
+        Dab[a][b] += (wab[a][b] * delta + wa[a] * da[b] + wa[b] * da[a] + w * dab) * j.axis;
       }
     }
   }

@@ -3,8 +3,9 @@
 //
 // Chart. A point of face f is (f, b1, b2), barycentric (b0, b1, b2) = (1 - b1 - b2, b1,
 // b2) of the flat triangle, x = p0 + b1 (p1 - p0) + b2 (p2 - p0). Each corner's jet m
-// projects x along its normal n_m onto its graph: P_m(x) = x + delta_m(x) n_m with the gap
-// delta_m = h_m(u, v) - (x - o_m) . n_m, (u, v) = ((x - o_m) . d1, (x - o_m) . d2). S_h is
+// projects x along its frame's axis n_m onto its graph: P_m(x) = x + delta_m(x) n_m with
+// the gap delta_m = h_m(u, v) - (x - o_m) . n_m, (u, v) = ((x - o_m) . d1, (x - o_m) . d2).
+// S_h is
 //     X(f, b) = x + sum_m w_m(b) delta_m(x) n_m,   w_m = b_m^2 / (b0^2 + b1^2 + b2^2).
 // The weights are a partition of unity, w_m = 1 at corner m, and along an edge the
 // weight of the opposite corner vanishes to second order, while the two edge corners'
