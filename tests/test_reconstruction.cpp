@@ -12,6 +12,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "geometry/curvature.h"
 #include "mesh/halfedge_mesh.h"
 #include "mesh/load.h"
 #include "reconstruction/jets.h"
@@ -73,6 +74,15 @@ TEST(Jets, PointwiseOrderOnJitteredTori) {
                 e64.max, e128.max, order(e64.max, e128.max), e64.max_H, e128.max_H);
     EXPECT_GE(order(e64.max, e128.max), 1.8) << "degree " << degree;
   }
+  // The angle defect's density on the same meshes: no convergence (Borrelli et al. 2003).
+  double defect[2];
+  for (int k = 0; k < 2; ++k) {
+    const HalfedgeMesh mesh = generated("torus:a=2,b=1", k ? 128 : 64, true, 7);
+    defect[k] = compare_with_surface(mesh, compute_curvature(mesh), *torus).max;
+  }
+  std::printf("torus jittered angle defect: max |dK| %.3e -> %.3e (order %.2f)\n", defect[0], defect[1],
+              order(defect[0], defect[1]));
+  EXPECT_LT(order(defect[0], defect[1]), 0.5);
 }
 
 // The two fitters (ours in the vertex-normal frame, CGAL's in the PCA frame, on the same

@@ -3,7 +3,7 @@
 // to the vertex and a ring neighbourhood of it (Cazals & Pouget 2005). Two fitters give
 // the same kind of jet:
 //   - ours (default, reconstruction/jet_fit.h): the frame of the vertex and its mesh
-//     normal, constant and linear terms in the polynomial, Householder QR; ~20x faster;
+//     normal, constant and linear terms in the polynomial, Householder QR; ten times faster over a whole mesh;
 //   - CGAL's Monge_via_jet_fitting (`--jet-fitter cgal`): the PCA frame, re-expressed in
 //     the Monge frame (no constant or linear terms); the cross-check.
 // Either way the jet is a frame (origin o, unit d1, d2, axis a, right-handed) and
