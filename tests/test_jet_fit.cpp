@@ -5,7 +5,8 @@
 //     |K_fit - K| falls like s^(d-1), principal directions converge on the torus;
 //  3. agreement with CGAL's Monge_via_jet_fitting on the same point sets;
 //  4. degenerate input: too few points, collinear points, NaN, never NaN out;
-// plus the block folding beyond kJetFitBlockRows points and no allocation per call.
+// plus the block folding beyond kJetFitBlockRows points, the two vector code paths agreeing
+// to the last bit, and no allocation per call.
 //
 // CGAL's fitter is used as jets.cpp builds it, with Eigen: this test is not given Eigen's
 // include path (the library links Eigen privately), so CGAL does not enable its Eigen
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <random>
@@ -84,8 +86,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpragmas"
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace gg {
 namespace {
@@ -751,6 +757,41 @@ TEST(JetFit, ManyPointsAreFoldedInBlocks) {
       EXPECT_NEAR(e.k1, ex.k1, 1e-9 * kq);
       EXPECT_NEAR(e.k2, ex.k2, 1e-9 * kq);
     }
+}
+
+// The AVX2 path (where the CPU has it) and the portable SSE2 path agree to the last bit,
+// on fits that succeed and fits that fail, with and without block folding.
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+bool same_bits(const JetFit& a, const JetFit& b) {
+  bool same = a.ok == b.ok && a.degree == b.degree && a.points == b.points && same_bits(a.condition, b.condition) &&
+              same_bits(a.origin, b.origin) && same_bits(a.d1, b.d1) && same_bits(a.d2, b.d2) && same_bits(a.n, b.n) &&
+              same_bits(a.point, b.point) && same_bits(a.normal, b.normal) && same_bits(a.dir1, b.dir1) &&
+              same_bits(a.dir2, b.dir2) && same_bits(a.k1, b.k1) && same_bits(a.k2, b.k2);
+  for (int i = 0; i < 15; ++i) same = same && same_bits(a.c[i], b.c[i]);
+  return same;
+}
+
+TEST(JetFit, VectorPathsAgreeToTheLastBit) {
+  std::printf("fit_jet uses the %s path on this CPU\n", detail::fit_jet_uses_avx2() ? "AVX2" : "portable (SSE2)");
+  std::mt19937_64 rng(13);
+  int compared = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int d = 2 + trial % 3;
+    const double r = std::pow(10.0, uniform(rng, -2, 0.3));
+    const Frame f = random_frame(rng);
+    const Vec3 o{uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    const int n = trial % 7 == 0 ? 64 + int(rng() % 200) : int(rng() % 60);
+    std::vector<Vec3> pts = sample_poly(rng, random_poly(rng, 4, r), f, o, r, n);
+    if (trial % 2)
+      for (std::size_t i = 1; i < pts.size(); ++i) pts[i] += 0.01 * r * gaussian_vec(rng);
+    if (trial % 11 == 0 && pts.size() > 3) pts[rng() % pts.size()] = pts[1] + (pts[2] - pts[1]) * 0.5;
+    const Vec3 given = normalized(f.e3 + 0.3 * gaussian_vec(rng));
+    const JetFit a = fit_jet(pts, d, given), b = detail::fit_jet_portable(pts, d, given);
+    EXPECT_TRUE(same_bits(a, b)) << "trial " << trial;
+    compared += a.ok;
+  }
+  EXPECT_GT(compared, 2000);
 }
 
 TEST(JetFit, NoAllocationPerCall) {

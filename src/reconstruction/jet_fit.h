@@ -1,5 +1,6 @@
 // One osculating jet, fitted to a point set: a pure function (no mesh, no CGAL, no heap
-// allocation at all), the fast replacement for CGAL's Monge_via_jet_fitting in jets.cpp.
+// allocation at all), meant to replace CGAL's Monge_via_jet_fitting in jets.cpp: ~2 us
+// per degree-4 fit on 37 points against CGAL's ~75 us (tools/bench/bench_jet_fit.cpp).
 //
 // The surface near a vertex is modelled as a polynomial height function over a frame
 // chosen from the vertex and a given normal (not the Monge frame, not a PCA frame):
@@ -18,16 +19,19 @@
 // the matrix M has one row per point, columns x^i y^j / (i! j!) with x = u / p, y = v / p,
 // in the order of c below, and the right-hand side is w / p; so M, and its condition
 // number, are exactly CGAL's matrix for the same frame. M z = w / p is solved by
-// Householder QR (column-major, fixed capacity of 64 rows; more points are folded in 64
-// rows at a time by re-triangularising [R; next rows], which is the same orthogonal
-// reduction), then back substitution; c_ij = z_ij p^(1 - i - j) / (i! j!).
+// Householder QR (unpivoted, on a fixed-capacity workspace of 64 rows on the stack; more
+// points are folded in 64 rows at a time by re-triangularising [R; next rows], the same
+// orthogonal reduction), then back substitution; c_ij = z_ij p^(1 - i - j) / (i! j!).
+// The normal equations are not used: they square the condition number.
 //
 // The condition estimate. condition = kappa_F(M) = ||M||_F ||M^+||_F = ||R||_F ||R^-1||_F
 // (R the triangular factor, R^-1 formed explicitly): sqrt(sum sigma_i^2 * sum 1/sigma_i^2)
 // over the singular values of M. It is exact (not a probabilistic estimate), invariant
 // under row permutations and row rotations, and brackets CGAL's 2-norm condition number
 // sigma_max / sigma_min of the same matrix:  kappa_2 <= kappa_F <= (number of coefficients)
-// * kappa_2 (6, 10 or 15). On well-spread neighbourhoods it measures 10 to 1e3.
+// * kappa_2 (6, 10 or 15). Jittered hexagonal 2- and 3-rings measure up to ~200 at
+// degree 4 (CGAL's kappa_2 in its PCA frame: up to ~80); 20 to 60 random points in a disk
+// up to ~1e4.
 //
 // Curvature at the surface point above the origin (u = v = 0), with gradient
 // g = (c10, c01), Hessian Hs = [[2 c20, c11], [c11, 2 c02]], first fundamental form
@@ -46,7 +50,7 @@
 // finite, the normal is zero, all points project onto the origin (p <= 1e-10 times the
 // largest |points[k] - origin|: they lie on the normal line, to rounding), the matrix is
 // numerically singular (a zero pivot, or condition > kJetFitMaxCondition: e.g. all points
-// on a line, or on a conic for degree 2), or any result is not finite. A failed fit keeps
+// on a line, or on a conic through the origin for degree 2), or any result is not finite. A failed fit keeps
 // degree and points, and condition where it got that far (+infinity for a singular
 // matrix); every other field stays zero.
 #pragma once
@@ -92,5 +96,13 @@ struct JetFit {
 // points[0] is the vertex itself (the frame's origin); frame_normal a unit vector (the
 // mesh's vertex normal; it is normalised again). See the top of this file.
 JetFit fit_jet(std::span<const Vec3> points, int degree, const Vec3& frame_normal);
+
+namespace detail {
+// For the tests: fit_jet is compiled twice, with 2-double vectors (SSE2) and, on x86-64
+// CPUs that have it, with 4-double vectors (AVX2, no FMA), chosen at run time. Both apply
+// the same IEEE operations in the same order, so they agree to the last bit.
+JetFit fit_jet_portable(std::span<const Vec3> points, int degree, const Vec3& frame_normal);
+bool fit_jet_uses_avx2();
+}  // namespace detail
 
 }  // namespace gg

@@ -13,7 +13,9 @@
 // target has no Eigen include path of its own, so CGAL's Eigen_svd.h and
 // Eigen_diagonalize_traits.h are restated here (see tests/test_jet_fit.cpp). BM_JetFit
 // reports, besides its own rate, CGAL's time on the same sets measured right after it
-// (counters cgal_us_per_fit and speedup); BM_CgalMonge is CGAL alone. Times are CPU time.
+// (counters cgal_us_per_fit and speedup); BM_JetFitPortable is fit_jet's portable 2-double
+// path (fit_jet itself takes the AVX2 path where the CPU has it); BM_CgalMonge is CGAL
+// alone. Times are CPU time.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -204,6 +206,23 @@ void BM_JetFit(benchmark::State& state) {
   state.counters["max_condition"] = max_condition;
 }
 
+// The portable path (2-double vectors) alone, where fit_jet takes the AVX2 one.
+void BM_JetFitPortable(benchmark::State& state) {
+  const int degree = int(state.range(0));
+  const std::vector<PointSet>& S = sets(int(state.range(1)));
+  std::size_t i = 0;
+  long fits = 0;
+  for (auto _ : state) {
+    const PointSet& s = S[i];
+    const JetFit j = detail::fit_jet_portable(s.pts, degree, s.normal);
+    benchmark::DoNotOptimize(j.k1);
+    if (++i == S.size()) i = 0;
+    ++fits;
+  }
+  state.counters["fits_per_second"] = benchmark::Counter(double(fits), benchmark::Counter::kIsRate);
+  state.counters["avx2_in_fit_jet"] = detail::fit_jet_uses_avx2() ? 1 : 0;
+}
+
 void BM_CgalMonge(benchmark::State& state) {
   const int degree = int(state.range(0));
   const std::vector<PointSet>& S = sets(int(state.range(1)));
@@ -225,6 +244,7 @@ void BM_CgalMonge(benchmark::State& state) {
 }
 
 BENCHMARK(BM_JetFit)->Args({4, 3})->Args({4, 2})->Args({3, 2})->ArgNames({"degree", "rings"});
+BENCHMARK(BM_JetFitPortable)->Args({4, 3})->Args({4, 2})->Args({3, 2})->ArgNames({"degree", "rings"});
 BENCHMARK(BM_CgalMonge)->Args({4, 3})->Args({4, 2})->Args({3, 2})->ArgNames({"degree", "rings"});
 
 }  // namespace
