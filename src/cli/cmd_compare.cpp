@@ -190,9 +190,10 @@ int run_compare(const CompareArgs& a) {
     return 0;
   }
   if (mesh_file)
-    std::printf("%s against its reconstructed surface (jets of degree %d): ", a.surface.c_str(), o.jets.degree);
-  std::printf("%s resolution %d%s: %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n",
-              r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "", unsigned(r.vertices),
+    std::printf("%s against its reconstructed surface (jets of degree %d)", a.surface.c_str(), o.jets.degree);
+  else
+    std::printf("%s resolution %d%s", r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "");
+  std::printf(": %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n", unsigned(r.vertices),
               unsigned(r.faces), r.mean_edge_length, o.time, o.spin_momentum, o.mass, norm(r.start_velocity));
   std::printf("%-9s %11s %11s %11s %11s %11s %11s %11s %12s\n", "field", "force_max", "force_l2", "flux_max",
               "fluxdens_l2", "dist_end", "dist_max", "t_end", "holonomy_dif");

@@ -213,7 +213,7 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   }
   std::vector<double> K_exact(mesh.num_faces()), flux_exact(mesh.num_faces()), area(mesh.num_faces());
   double total_area = 0, total_flux = 0;
-  for (Index f = 0; f < mesh.num_faces(); ++f) {
+  for (Index f = 0; f < mesh.num_faces() && o.field_errors; ++f) {
     const Vec3 p0 = mesh.position(mesh.tail(3 * f)), p1 = mesh.position(mesh.tail(3 * f + 1)),
                p2 = mesh.position(mesh.tail(3 * f + 2));
     const Vec3 x = p0 + bary[f][0] * (p1 - p0) + bary[f][1] * (p2 - p0);
@@ -250,7 +250,7 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
                        "reconstruction, whose field model is jet");
     const FieldModel field = build_field_model(mesh, kind, sources);
     double force_sq = 0, density_sq = 0;
-    for (Index f = 0; f < mesh.num_faces(); ++f) {
+    for (Index f = 0; f < mesh.num_faces() && o.field_errors; ++f) {
       const double e = force_scale * std::abs(field.field_at(f, bary[f][0], bary[f][1]) - K_exact[f]);
       c.force_max = std::max(c.force_max, e);
       force_sq += area[f] * e * e;
@@ -260,8 +260,10 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
       c.flux_density_max = std::max(c.flux_density_max, dd);
       density_sq += area[f] * dd * dd;
     }
-    c.force_l2 = std::sqrt(force_sq / total_area);
-    c.flux_density_l2 = std::sqrt(density_sq / total_area);
+    if (o.field_errors) {
+      c.force_l2 = std::sqrt(force_sq / total_area);
+      c.flux_density_l2 = std::sqrt(density_sq / total_area);
+    }
 
     const DiskParameters disk{o.mass, o.spin_momentum, o.axial_inertia};
     const WalkSurface ws = WalkSurface::build(mesh, field, disk, Vec3{});

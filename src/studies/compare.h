@@ -48,6 +48,9 @@ struct CompareOptions {
   // degree-5 rule per face.
   int flux_quadrature_levels = 2;
   bool keep_trajectories = false;  // fill FieldComparison::mesh_path / smooth_path
+  // false: skip the force and flux errors (left 0, and exact_total_flux too): a study of
+  // trajectories only, where the exact flux per face would cost the most.
+  bool field_errors = true;
   JetOptions jets;                 // of the reconstruction behind the jet field model
 };
 

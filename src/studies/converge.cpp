@@ -293,6 +293,7 @@ ConvergeResult run_study(const Surface& reference, const std::vector<int>& res, 
         co.position = oo.position;
         co.velocity = oo.velocity;
         co.jets = o.jets;
+        co.field_errors = o.quantity == ConvergeQuantity::force;
         const CompareResult cr = compare_with_surface(reference, mesh, co);
         for (const FieldComparison& c : cr.fields) {
           double e = 0;
