@@ -41,6 +41,13 @@ TEST(CliTop, JsonFieldsAndCsv) {
   // has the finer levels); rigid body and quadrature agree to ~1e-12
   EXPECT_NEAR(j["mesh"]["theta_max"].get<double>(), j["quadrature"]["theta_max"].get<double>(), 1e-2);
   EXPECT_NEAR(j["rigid_body"]["theta_max"].get<double>(), j["quadrature"]["theta_max"].get<double>(), 1e-8);
+  // theta_max alone is the same for omega3 and -omega3 on a cusped top: the precession
+  // rate's sign and value tell them apart (a flipped L precesses the other way).
+  const double rate = j["mesh"]["mean_precession_rate"].get<double>();
+  const double rate_q = j["quadrature"]["mean_precession_rate"].get<double>();
+  EXPECT_GT(rate * rate_q, 0.0);
+  EXPECT_NEAR(rate, rate_q, 1e-2 * std::abs(rate_q));
+  EXPECT_GT(rate_q, 0.0);  // omega3 > 0 with gravity down: the cusped top precesses counter-clockwise
 
   std::ifstream in(csv);
   std::string line;

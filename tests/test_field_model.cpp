@@ -170,12 +170,14 @@ TEST(FieldModel, MassMatrixRowsSumToBarycentricAreas) {
 TEST(FieldModel, GalerkinOnAFlatPatchIsZeroAndOnASphereNearOne) {
   const FieldModel flat = FieldModel::build(generated("plane:size=1", 10, true, 1), FieldModelKind::galerkin);
   for (double k : flat.vertex_values()) EXPECT_NEAR(k, 0.0, 1e-12);
-  // Unit icosphere: a measured fact, not a wish. At the 12 valence-5 vertices the
-  // barycentric K_v stays ~1.146 under refinement (pointwise non-convergence, docs/model.md
-  // section 8), and the L2 projection does not cure it but rings: k reaches ~1.34 there
-  // at every level (levels 2..5 measured: 1.3457, 1.3412, 1.3392, 1.3386), while its
-  // area-weighted mean is the total flux over the area, 4 pi / A -> 1.
-  for (int level : {3, 4}) {
+  // Unit icosphere. At the 12 valence-5 vertices the barycentric K_v keeps an O(1) error
+  // under refinement (pointwise non-convergence, docs/model.md section 8); the L2
+  // projection of the vertex measure cannot cure a local O(1) error of the measure's
+  // density, so its pointwise error does not converge either: at least half of it
+  // survives each refinement, and it stays at least as large as the density's. Its
+  // area-weighted mean is the total flux over the area, 4 pi / A -> 1 (an identity).
+  double previous = 0;
+  for (int level : {2, 3, 4}) {
     const HalfedgeMesh mesh = generated("sphere:R=1", level, false);
     const Curvature c = compute_curvature(mesh);
     const FieldModel g = FieldModel::build(mesh, FieldModelKind::galerkin);
@@ -186,9 +188,9 @@ TEST(FieldModel, GalerkinOnAFlatPatchIsZeroAndOnASphereNearOne) {
       weighted += g.vertex_values()[v] * c.vertex_area[v];
       area += c.vertex_area[v];
     }
-    EXPECT_GT(kmax, 0.3) << level;
-    EXPECT_LT(kmax, 0.4) << level;
-    EXPECT_GT(kmax, 2 * kv_max) << level;
+    EXPECT_GE(kmax, kv_max) << level;
+    if (previous > 0) EXPECT_GT(kmax, 0.5 * previous) << level;
+    previous = kmax;
     EXPECT_NEAR(weighted / area, 4 * std::acos(-1.0) / area, 1e-12);
   }
 }

@@ -60,7 +60,14 @@ TEST(TopStudy, MeshApproachesQuadratureUnderRefinement) {
       }
       // the walk conserves the energy of the disk on the mesh (docs/model.md section 6)
       EXPECT_LT(r.max_relative_energy_error, 1e-9);
-      EXPECT_NEAR(gg::norm(r.mesh_final_position), r.disk.radius, 1e-2 * r.disk.radius);
+      // The disk's final centre is where the rigid top's axis pierces the sphere at T: a
+      // check of the whole path, position and phase (|x| ~ R alone cannot fail on an
+      // icosphere). Measured: within 2e-2 R at level 3 and 2e-3 R at level 6.
+      const double th = r.rigid_body_track.theta.back(), ph = r.rigid_body_track.phi.back();
+      const gg::Vec3 axis{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+      const double miss = gg::norm(r.mesh_final_position - r.disk.radius * axis) / r.disk.radius;
+      std::printf("[ top %-7s level %d ] final centre off the rigid top's axis by %.2e R\n", c.kind, level, miss);
+      EXPECT_LT(miss, level >= 6 ? 5e-3 : 5e-2);
     }
   }
 }

@@ -20,6 +20,8 @@
 #include "dynamics/locate.h"
 #include "dynamics/walk.h"
 #include "geometry/field_model.h"
+#include "geometry/holonomy.h"
+#include "geometry/transport.h"
 #include "mesh/halfedge_mesh.h"
 #include "mesh/load.h"
 #include "support/test_support.h"
@@ -409,13 +411,9 @@ TEST(Walk, InvariantsHoldOverAMillionCrossings) {
                 static_cast<unsigned long long>(r.vertex_events), r.final.t);
     if (!gravity) EXPECT_LT(chk.max_speed_drift, 1e-10);  // docs/model.md 6: |v| constant
     EXPECT_LT(chk.max_energy_drift, 1e-10);
-    EXPECT_EQ(S.disk().spin_momentum, 0.7);  // L is a parameter: unchanged by construction
     EXPECT_GE(chk.min_bary, -1e-12);
     EXPECT_EQ(chk.backwards, 0u);
     EXPECT_LT(chk.zero_steps, 10u);
-    // psi - psi0 - omega_a t is exactly the accumulated transport rotation.
-    EXPECT_NEAR(r.final.psi - start.psi - disk.spin_rate() * r.final.t, r.final.holonomy,
-                1e-12 * (std::abs(r.final.psi) + std::abs(r.final.holonomy) + disk.spin_rate() * r.final.t));
   }
 }
 
@@ -462,9 +460,11 @@ TEST(Walk, SpinHolonomyEqualsTheEnclosedAngleDefect) {
         WalkState back;
         std::vector<Vec3> pts;
         const WalkSurface* S;
+        std::vector<Index> visited;  // the faces, as the walk enters them
         void on_sample(const WalkSample& s) override {
           if (closed) return;
           pts.push_back(S->position_3d(s.state));
+          if (visited.empty() || visited.back() != s.state.face) visited.push_back(s.state.face);
           if (s.kind == SampleKind::crossing && s.state.face == start_face && s.state.t > t_min)
             closed = true, back = s.state;
         }
@@ -497,11 +497,18 @@ TEST(Walk, SpinHolonomyEqualsTheEnclosedAngleDefect) {
       // the pole), right for L < 0; the enclosed-with-sign sum is the defect of the
       // region to the left for L > 0 and minus the defect to the right for L < 0 ...
       // which is, modulo 2 pi, the defect to the left in both cases (total 4 pi).
-      EXPECT_NEAR(std::remainder(sink.back.holonomy - enclosed, 2 * kPi), 0.0, 1e-9)
-          << "level " << level << " trial " << trial;
-      max_residual = std::max(max_residual, std::abs(std::remainder(sink.back.holonomy - enclosed, 2 * kPi)));
+      // The spin angle itself (not a counter incremented beside it): back in the start
+      // face, psi - psi0 = omega_a T + the enclosed defect (mod 2 pi), and = omega_a T +
+      // the holonomy of the ring of faces visited, computed by the holonomy module
+      // (geometry/holonomy.h, a code path apart from the walk). A flipped omega_a is off
+      // by 2 omega_a T (here 1.6 to 10 rad); a transport with the wrong sign by twice the
+      // enclosed defect (>= 0.2).
+      const double dpsi = sink.back.psi - start.psi - disk.spin_rate() * sink.back.t;
+      EXPECT_NEAR(std::remainder(dpsi - enclosed, 2 * kPi), 0.0, 1e-9) << "level " << level << " trial " << trial;
+      const LoopHolonomy ring = trajectory_holonomy(mesh, S.frames(), S.transport(), sink.visited);
+      EXPECT_NEAR(std::remainder(dpsi - ring.holonomy, 2 * kPi), 0.0, 1e-9) << "level " << level << " trial " << trial;
+      max_residual = std::max(max_residual, std::abs(std::remainder(dpsi - enclosed, 2 * kPi)));
       min_enclosed = std::min(min_enclosed, std::abs(enclosed));
-      EXPECT_NEAR(sink.back.psi - start.psi - disk.spin_rate() * sink.back.t, sink.back.holonomy, 1e-12);
     }
   }
   std::printf("%d loops: |enclosed defect| >= %.3f, max |holonomy - enclosed| mod 2 pi %.3e\n", loops, min_enclosed,
@@ -632,7 +639,40 @@ void check_vertex_passes(const HalfedgeMesh& mesh, Index a, const char* what) {
                                      (start.psi - std::arg(start.velocity)),
                                  2 * kPi),
                   0.0, 1e-12);
-      EXPECT_NEAR(out.psi - start.psi - S.disk().spin_rate() * out.t, out.holonomy, 1e-12);
+      // Polthier-Schmies: the pass transports psi by the mean of the two one-sided
+      // transports round the vertex (geometry/transport.h, apart from the walk), i.e. half
+      // the vertex's defect away from either side. A pass that took one side would be
+      // off by Theta / 2 (0.26 at this cone's apex, 0.4 at the saddle's centre).
+      if (out.face != f) {
+        const std::vector<Index> ring = vertex_ring_faces(mesh, a);
+        const std::size_t n = ring.size();
+        const std::size_t i0 = std::size_t(std::find(ring.begin(), ring.end(), f) - ring.begin());
+        const std::size_t i1 = std::size_t(std::find(ring.begin(), ring.end(), out.face) - ring.begin());
+        ASSERT_LT(i0, n);
+        ASSERT_LT(i1, n);
+        std::vector<Index> ccw, cw;
+        for (std::size_t k = i0;; k = (k + 1) % n) {
+          ccw.push_back(ring[k]);
+          if (k == i1) break;
+        }
+        for (std::size_t k = i0;; k = (k + n - 1) % n) {
+          cw.push_back(ring[k]);
+          if (k == i1) break;
+        }
+        const double r_ccw = std::arg(transport_along_path(mesh, S.transport(), ccw, Complex(1, 0)));
+        const double r_cw = std::arg(transport_along_path(mesh, S.transport(), cw, Complex(1, 0)));
+        // The two sides differ by the vertex's defect (up to 2 pi), which may exceed pi (a
+        // sharp cone): its unwrapped value, from the holonomy module, picks the branch.
+        const double theta = vertex_ring_holonomy(mesh, S.frames(), S.transport(), a).unwrapped;
+        const double sign = std::abs(std::remainder(r_ccw - r_cw - theta, 2 * kPi)) <
+                                    std::abs(std::remainder(r_ccw - r_cw + theta, 2 * kPi))
+                                ? 1.0
+                                : -1.0;
+        ASSERT_NEAR(std::remainder(r_ccw - r_cw - sign * theta, 2 * kPi), 0.0, 1e-9) << what;
+        const double mean = r_cw + 0.5 * sign * theta;
+        EXPECT_NEAR(std::remainder(out.psi - start.psi - S.disk().spin_rate() * out.t - mean, 2 * kPi), 0.0, 1e-9)
+            << what;
+      }
       ++passes;
     }
   EXPECT_GE(passes, 9);
