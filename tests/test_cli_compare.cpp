@@ -35,10 +35,13 @@ TEST(CliCompare, JsonFields) {
     for (const char* k : {"max", "l2"}) EXPECT_TRUE(f["force"].contains(k)) << k;
     for (const char* k : {"max", "density_max", "density_l2"}) EXPECT_TRUE(f["flux"].contains(k)) << k;
     for (const char* k : {"end_time", "stop_reason", "crossings", "vertex_events", "distance_at_end", "max_distance",
-                          "holonomy_mesh", "holonomy_smooth", "holonomy_difference"})
+                          "holonomy_mesh", "holonomy_smooth", "holonomy_difference", "integrated_turning",
+                          "integrated_turning_mesh", "integrated_turning_smooth", "spin_direction_error"})
       EXPECT_TRUE(f["trajectory"].contains(k)) << k;
     EXPECT_EQ(f["trajectory"]["stop_reason"], "time_limit");
     EXPECT_DOUBLE_EQ(f["trajectory"]["end_time"].get<double>(), 2.0);
+    // holonomy_difference is the old name of integrated_turning (an alias for one release).
+    EXPECT_EQ(f["trajectory"]["holonomy_difference"], f["trajectory"]["integrated_turning"]);
   }
   // Gauss-Bonnet of the exact fluxes: 4 pi to the quadrature accuracy (~1e-10 here).
   EXPECT_NEAR(j["exact_total_flux"].get<double>(), 4 * M_PI, 1e-8);

@@ -133,6 +133,37 @@ double fitted_order(const std::vector<double>& h, const std::vector<double>& e) 
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The spin itself (the marked radius carried by the discrete transport on the mesh and by
+// D_t u = omega_a J u on the smooth side): on a flat patch both only spin at omega_a, so
+// they agree to rounding whatever omega_a (a flipped omega_a or transport on one side would
+// be off by 2 omega_a T = 2.6 rad here); on icospheres of levels 3-6 the angle between them
+// at T falls at a fitted order of 1.77 (regular, face model; asserted >= 1.3; the
+// irregular ones, 1.15, are in docs/validation.md).
+TEST(Compare, SpinDirectionErrorIsZeroOnAPlaneAndConvergesOnIcospheres) {
+  Plane plane(1.0);
+  const HalfedgeMesh pm = make_mesh(plane, 8, true);
+  CompareOptions po;
+  po.time = 0.5;
+  po.spin_momentum = 2.6;
+  po.explicit_start = true;
+  po.position = {0.1, -0.2, 0.3};
+  po.velocity = {1, 0.5, 0.2};
+  EXPECT_LT(std::abs(compare_with_surface(plane, pm, po).fields[0].spin_direction_error), 1e-10);
+  Sphere sphere(1.0);
+  std::vector<double> h, e;
+  for (int level = 3; level <= 6; ++level) {
+    const HalfedgeMesh m = make_mesh(sphere, level);
+    CompareOptions o;
+    const CompareResult r = compare_with_surface(sphere, m, o);
+    h.push_back(r.mean_edge_length);
+    e.push_back(std::abs(r.fields[0].spin_direction_error));
+    std::printf("level %d: spin direction error %.3e\n", level, e.back());
+  }
+  const double p = fitted_order(h, e);
+  std::printf("spin direction error: fitted order %.2f\n", p);
+  EXPECT_GE(p, 1.3);
+}
+
 // Face model on icospheres of levels 2..6. Force: the pointwise error at the centroids
 // has its maximum next to the 12 valence-5 vertices, where Theta_v / A_v does not
 // converge (docs/model.md section 8): the max stays ~0.05 while the area-weighted L2 error

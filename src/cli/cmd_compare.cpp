@@ -91,6 +91,11 @@ nlohmann::json field_json(const FieldComparison& c) {
             {"vertex_events", c.vertex_events},
             {"distance_at_end", c.distance_at_end},
             {"max_distance", c.max_distance},
+            {"integrated_turning_mesh", c.holonomy_mesh},
+            {"integrated_turning_smooth", c.holonomy_smooth},
+            {"integrated_turning", c.holonomy_difference},
+            {"spin_direction_error", c.spin_direction_error},
+            // The old names of the integrated turning, kept for one release (docs/model.md section 8).
             {"holonomy_mesh", c.holonomy_mesh},
             {"holonomy_smooth", c.holonomy_smooth},
             {"holonomy_difference", c.holonomy_difference}}}};
@@ -161,12 +166,14 @@ int run_compare(const CompareArgs& a) {
     if (!out) throw InputError("cannot write " + a.output);
     out.precision(17);
     out << "field,faces,h,force_max,force_l2,flux_max,flux_density_max,flux_density_l2,end_time,"
-           "distance_at_end,max_distance,holonomy_mesh,holonomy_smooth,holonomy_difference,crossings\n";
+           "distance_at_end,max_distance,holonomy_mesh,holonomy_smooth,holonomy_difference,crossings,"
+           "spin_direction_error\n";
     for (const FieldComparison& c : r.fields)
       out << to_string(c.kind) << "," << r.faces << "," << r.mean_edge_length << "," << c.force_max << ","
           << c.force_l2 << "," << c.flux_max << "," << c.flux_density_max << "," << c.flux_density_l2 << ","
           << c.end_time << "," << c.distance_at_end << "," << c.max_distance << "," << c.holonomy_mesh << ","
-          << c.holonomy_smooth << "," << c.holonomy_difference << "," << c.crossings << "\n";
+          << c.holonomy_smooth << "," << c.holonomy_difference << "," << c.crossings << ","
+          << c.spin_direction_error << "\n";
   }
   if (a.json) {
     nlohmann::json j = {{"surface", r.surface},
@@ -195,12 +202,12 @@ int run_compare(const CompareArgs& a) {
     std::printf("%s resolution %d%s", r.surface.c_str(), a.resolution, a.irregular ? " irregular" : "");
   std::printf(": %u vertices, %u faces, mean edge %.4g; T = %g, L = %g, m = %g, |v| = %g\n", unsigned(r.vertices),
               unsigned(r.faces), r.mean_edge_length, o.time, o.spin_momentum, o.mass, norm(r.start_velocity));
-  std::printf("%-9s %11s %11s %11s %11s %11s %11s %11s %12s\n", "field", "force_max", "force_l2", "flux_max",
-              "fluxdens_l2", "dist_end", "dist_max", "t_end", "holonomy_dif");
+  std::printf("%-9s %11s %11s %11s %11s %11s %11s %11s %12s %11s\n", "field", "force_max", "force_l2", "flux_max",
+              "fluxdens_l2", "dist_end", "dist_max", "t_end", "turning_dif", "spin_err");
   for (const FieldComparison& c : r.fields)
-    std::printf("%-9s %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e %11.5g %12.4e\n", to_string(c.kind), c.force_max,
-                c.force_l2, c.flux_max, c.flux_density_l2, c.distance_at_end, c.max_distance, c.end_time,
-                c.holonomy_difference);
+    std::printf("%-9s %11.4e %11.4e %11.4e %11.4e %11.4e %11.4e %11.5g %12.4e %11.4e\n", to_string(c.kind),
+                c.force_max, c.force_l2, c.flux_max, c.flux_density_l2, c.distance_at_end, c.max_distance, c.end_time,
+                c.holonomy_difference, c.spin_direction_error);
   return 0;
 }
 

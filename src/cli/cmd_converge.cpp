@@ -1,5 +1,5 @@
 // gyrogauss converge (SURFACE | MESH) --levels K [--start-level J] [--irregular] [--seed S]
-//     [--quantity pointwise|weak|force|trajectory|holonomy] [--field F|all] [--geometry mesh|smooth]
+//     [--quantity pointwise|weak|force|trajectory|integrated_turning|spin] [--field F|all] [--geometry mesh|smooth]
 //     [--jet-degree D] [--time T] [--mass M] [--spin-momentum L]
 //     [--speed V | --position X,Y,Z --velocity X,Y,Z] [-o TABLE.csv] [--plot PLOT.png] [--json]
 // A refinement study of one error quantity (docs/validation.md; studies/converge.h).
@@ -215,10 +215,12 @@ void add_converge(CLI::App& app, Runner& run) {
                   "(default 16), for a mesh file the number of subdivisions (default 1); each level halves h");
   sub->add_flag("--irregular", args->irregular, "jittered meshes (as for generate)");
   add_seed_option(sub, args->seed, "seed of the jitter (default 1)");
-  sub->add_option("--quantity", args->quantity, "pointwise, weak, force, trajectory (default) or holonomy");
+  sub->add_option("--quantity", args->quantity,
+                  "pointwise, weak, force, trajectory (default), integrated_turning (the angle from velocity to "
+                  "marked radius; alias holonomy) or spin (the marked radius itself, carried on both sides)");
   sub->add_option("--field", args->field,
                   "face (default), linear, vertex, galerkin, jet, exact (surface specs only), a comma list, or all");
-  sub->add_option("--time", args->time, "T of trajectory and holonomy (default 5)");
+  sub->add_option("--time", args->time, "T of trajectory, integrated_turning and spin (default 5)");
   sub->add_option("--mass", args->mass, "disk mass m (default 1)");
   sub->add_option("--spin-momentum", args->spin_momentum, "axial angular momentum L (default 1)");
   auto* speed = sub->add_option("--speed", args->speed, "speed at compare's default start (default 1)");

@@ -15,7 +15,7 @@ namespace odeint = boost::numeric::odeint;
 
 namespace {
 
-using State = std::array<double, 7>;  // x, v, chi
+using State = std::array<double, 10>;  // x, v, chi, marked radius
 
 // Odeint's error checker (the same weighting), optionally blind to chi: chi is the angle
 // of the velocity, singular where the speed passes through zero (a cusped top), and
@@ -31,7 +31,8 @@ class ErrorChecker : public odeint::default_error_checker<double, odeint::array_
     const double e = Base::error(algebra, x_old, dxdt_old, x_err, dt);
     if (control_chi_) return e;
     double m = 0;
-    for (std::size_t i = 0; i + 1 < x_err.size(); ++i) m = std::max(m, std::abs(x_err[i]));
+    for (std::size_t i = 0; i < x_err.size(); ++i)
+      if (i != 6) m = std::max(m, std::abs(x_err[i]));
     return m;
   }
 
@@ -42,7 +43,7 @@ class ErrorChecker : public odeint::default_error_checker<double, odeint::array_
 }  // namespace
 
 SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& x, const Vec3& v,
-                                            const SmoothDiskOptions& o) {
+                                            const SmoothDiskOptions& o, const Vec3& marked) {
   const Vec3 q = surface.closest_point(x);
   const Vec3 n = surface.normal(q);
   const Vec3 vt = v - dot(v, n) * n;
@@ -50,10 +51,14 @@ SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& 
   const Vec3 jv = cross(n, vt);  // J v, docs/model.md section 1
   const Vec3 g_t = o.gravity - dot(o.gravity, n) * n;
   const double lorentz = o.spin_momentum * K / o.mass;
-  const Vec3 a = -surface.second_fundamental_form(q, vt) * n + lorentz * jv + g_t;
+  const Vec3 Svt = surface.shape_operator(q, vt);
+  const Vec3 a = -dot(vt, Svt) * n + lorentz * jv + g_t;  // II(v, v) = v . S v
   const double v2 = norm2(vt);
   const double rate = v2 > 0 ? -lorentz - dot(g_t, jv) / v2 : 0.0;
-  return {a, rate};
+  // D_t u = omega_a J u for the tangent u: u' = omega_a n x u - (u . S v) n.
+  const Vec3 ut = marked - dot(marked, n) * n;
+  const Vec3 du = o.spin_rate * cross(n, ut) - dot(ut, Svt) * n;
+  return {a, rate, du};
 }
 
 SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in, const Vec3& v0_in, double T,
@@ -74,13 +79,15 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
   if (!(norm(v0) > 0)) throw InputError("smooth disk: the start velocity has no tangent part");
   const double speed2_0 = norm2(v0);
 
-  auto pack = [](const Vec3& x, const Vec3& v, double chi) {
-    return State{x.x, x.y, x.z, v.x, v.y, v.z, chi};
+  auto pack = [](const Vec3& x, const Vec3& v, double chi, const Vec3& u) {
+    return State{x.x, x.y, x.z, v.x, v.y, v.z, chi, u.x, u.y, u.z};
   };
+  auto marked_of = [](const State& s) { return Vec3{s[7], s[8], s[9]}; };
   auto rhs = [&](const State& s, State& ds, double) {
     const Vec3 x{s[0], s[1], s[2]}, v{s[3], s[4], s[5]};
-    const SmoothAcceleration a = smooth_disk_acceleration(surface, x, v, o);
-    ds = {v.x, v.y, v.z, a.acceleration.x, a.acceleration.y, a.acceleration.z, a.holonomy_rate};
+    const SmoothAcceleration a = smooth_disk_acceleration(surface, x, v, o, marked_of(s));
+    ds = {v.x, v.y, v.z, a.acceleration.x, a.acceleration.y, a.acceleration.z, a.holonomy_rate,
+          a.marked_rate.x, a.marked_rate.y, a.marked_rate.z};
   };
   auto project = [&](State& s) {
     if (!o.project) return;
@@ -94,13 +101,20 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0_in
       const double now = norm(v);
       if (target2 > 0 && now > 0) v *= std::sqrt(target2) / now;
     }
-    s = pack(x, v, s[6]);
+    Vec3 u = marked_of(s);
+    u -= dot(u, n) * n;  // the marked radius: tangent and of unit length
+    if (norm(u) > 0) u = normalized(u);
+    s = pack(x, v, s[6], u);
   };
 
+  if (!is_finite(o.marked) || !std::isfinite(o.spin_rate))
+    throw InputError("smooth disk: the marked radius and the spin rate must be finite");
+  Vec3 u0 = o.marked - dot(o.marked, n0) * n0;
+  if (norm(u0) > 0) u0 = normalized(u0);
   SmoothTrajectory out;
-  State s = pack(x0, v0, 0.0);
+  State s = pack(x0, v0, 0.0, u0);
   auto emit = [&](double t) {
-    out.samples.push_back({t, Vec3{s[0], s[1], s[2]}, Vec3{s[3], s[4], s[5]}, s[6]});
+    out.samples.push_back({t, Vec3{s[0], s[1], s[2]}, Vec3{s[3], s[4], s[5]}, s[6], marked_of(s)});
   };
   emit(0.0);
   if (T == 0) return out;

@@ -50,6 +50,12 @@ struct SmoothDiskOptions {
   // accuracy of the stepper (no interpolation error of a dense-output polynomial).
   double sample_dt = 0.0;
   bool project = true;      // project onto the surface after each accepted step
+  // The marked radius of the disk: a unit tangent vector at the start (projected onto the
+  // tangent plane and normalised; zero: not carried), carried along the path by
+  // D_t u = omega_a J u, i.e. u' = omega_a n x u - (u . S v) n (docs/model.md section 8),
+  // with omega_a = spin_rate (L / I_a).
+  Vec3 marked{};
+  double spin_rate = 0.0;
   // Called after every accepted (and projected) step with (t, x, v); may be empty.
   std::function<void(double, const Vec3&, const Vec3&)> on_step;
   bool keep_energy = true;  // rescale |v| to sqrt(|v0|^2 + 2 g . (x - x0)) when projecting
@@ -59,6 +65,7 @@ struct SmoothSample {
   double t = 0;
   Vec3 position, velocity;
   double holonomy = 0;  // chi(t) - chi(0), radians, unwrapped (see above)
+  Vec3 marked;          // the marked radius (zero unless SmoothDiskOptions::marked)
 };
 
 struct SmoothTrajectory {
@@ -78,8 +85,9 @@ SmoothTrajectory integrate_smooth_disk(const Surface& surface, const Vec3& x0, c
 struct SmoothAcceleration {
   Vec3 acceleration;
   double holonomy_rate;
+  Vec3 marked_rate;  // u' for the marked radius u passed in (zero if none)
 };
 SmoothAcceleration smooth_disk_acceleration(const Surface& surface, const Vec3& x, const Vec3& v,
-                                            const SmoothDiskOptions& options);
+                                            const SmoothDiskOptions& options, const Vec3& marked = {});
 
 }  // namespace gg

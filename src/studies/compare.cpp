@@ -231,6 +231,16 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   so.mass = o.mass;
   so.spin_momentum = o.spin_momentum;
   so.sample_dt = dt;
+  // The marked radius starts along the start face's first edge on both sides (the mesh
+  // walk's psi0 = 0 in that face's frame): that edge, projected onto the smooth tangent
+  // plane at x0.
+  Index start_face = kInvalidIndex;
+  {
+    const FaceFrames frames = FaceFrames::build(mesh);
+    start_face = closest_point_on_mesh(frames, x0).face;
+    so.marked = frames.x_axis(start_face);
+  }
+  so.spin_rate = o.spin_momentum / o.axial_inertia;
   const SmoothTrajectory smooth = integrate_smooth_disk(surface, x0, v0, o.time, so);
   r.smooth_steps = smooth.steps;
 
@@ -267,7 +277,12 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
 
     const DiskParameters disk{o.mass, o.spin_momentum, o.axial_inertia};
     const WalkSurface ws = WalkSurface::build(mesh, field, disk, Vec3{});
-    const WalkState start = start_state(ws, x0, v0);
+    WalkState start = start_state(ws, x0, v0);
+    // The mesh disk's marked radius starts along the smooth one's (psi0 = 0 when the walk
+    // starts in the face whose edge that is; another face of a tie at an edge or vertex
+    // sees the same vector at another angle).
+    if (start.face != start_face)
+      start = start_state(ws, x0, v0, std::arg(ws.frames().vector_to_2d(start.face, so.marked)));
     {
       // A start on a mesh vertex has no face to start in and no incoming direction for
       // the straightest continuation: refused rather than resolved arbitrarily.
@@ -302,7 +317,7 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
       }
     }
     // The smooth state at the walk's end time (T, or where it stopped).
-    Vec3 smooth_end = smooth.samples.back().position;
+    Vec3 smooth_end = smooth.samples.back().position, smooth_marked = smooth.samples.back().marked;
     double smooth_chi = smooth.samples.back().holonomy;
     if (c.end_time < o.time * (1 - 1e-12)) {
       SmoothDiskOptions so_end = so;
@@ -310,6 +325,15 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
       const SmoothTrajectory part = integrate_smooth_disk(surface, x0, v0, c.end_time, so_end);
       smooth_end = part.samples.back().position;
       smooth_chi = part.samples.back().holonomy;
+      smooth_marked = part.samples.back().marked;
+    }
+    {
+      // The mesh's marked radius at the end: psi in the final face's frame, in 3D, then
+      // in the smooth tangent plane there; the signed angle from the smooth one.
+      const Vec3 um = ws.frames().vector_to_3d(wr.final.face, std::polar(1.0, wr.final.psi));
+      const Vec3 n = surface.normal(surface.closest_point(smooth_end));
+      const Vec3 a = normalized(smooth_marked - dot(smooth_marked, n) * n), b = normalized(um - dot(um, n) * n);
+      c.spin_direction_error = std::atan2(dot(n, cross(a, b)), dot(a, b));
     }
     c.distance_at_end = norm(sink.last_position_ - smooth_end);
     c.max_distance = std::max(c.max_distance, c.distance_at_end);

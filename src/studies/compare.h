@@ -71,7 +71,15 @@ struct FieldComparison {
   std::string stop_reason;
   unsigned long long crossings = 0, vertex_events = 0;
   double distance_at_end = 0, max_distance = 0;
+  // The integrated turning chi (the header comment): mesh, smooth, mesh - smooth. It was
+  // called "spin holonomy" (JSON holonomy_mesh / _smooth / _difference, kept as aliases
+  // for one release); it is the same path integral of the field on both sides.
   double holonomy_mesh = 0, holonomy_smooth = 0, holonomy_difference = 0;
+  // The spin itself: the angle, in the smooth side's tangent plane at the end, from the
+  // smooth disk's marked radius (carried by D_t u = omega_a J u) to the mesh disk's
+  // (carried across faces by the discrete transport, psi in the face frame, projected),
+  // both starting along the start face's first edge. In (-pi, pi].
+  double spin_direction_error = 0;
   std::vector<PathPoint> mesh_path, smooth_path;
 };
 

@@ -45,8 +45,10 @@ ConvergeQuantity parse_converge_quantity(const std::string& name) {
   if (name == "weak") return ConvergeQuantity::weak;
   if (name == "force") return ConvergeQuantity::force;
   if (name == "trajectory") return ConvergeQuantity::trajectory;
-  if (name == "holonomy") return ConvergeQuantity::holonomy;
-  throw UsageError("unknown quantity '" + name + "' (pointwise, weak, force, trajectory or holonomy)");
+  if (name == "integrated_turning" || name == "holonomy") return ConvergeQuantity::holonomy;
+  if (name == "spin") return ConvergeQuantity::spin;
+  throw UsageError("unknown quantity '" + name +
+                   "' (pointwise, weak, force, trajectory, integrated_turning (alias holonomy) or spin)");
 }
 
 const char* to_string(ConvergeQuantity q) {
@@ -55,7 +57,8 @@ const char* to_string(ConvergeQuantity q) {
     case ConvergeQuantity::weak: return "weak";
     case ConvergeQuantity::force: return "force";
     case ConvergeQuantity::trajectory: return "trajectory";
-    case ConvergeQuantity::holonomy: return "holonomy";
+    case ConvergeQuantity::holonomy: return "integrated_turning";
+    case ConvergeQuantity::spin: return "spin";
   }
   return "?";
 }
@@ -152,7 +155,7 @@ namespace {
 
 // The reference smooth path of the smooth-geometry study, computed once for all levels.
 struct SmoothReference {
-  Vec3 x0, v0;
+  Vec3 x0, v0, marked0;  // marked0: the marked radius at the start, J v0 / |v0|
   SmoothTrajectory path;
 };
 
@@ -192,8 +195,16 @@ void smooth_level(const Surface& reference, const HalfedgeMesh& mesh, const Conv
       so.mass = o.mass;
       so.spin_momentum = o.spin_momentum;
       so.sample_dt = o.time / 400;
+      so.marked = ref->marked0;
+      so.spin_rate = o.spin_momentum;  // I_a = 1, as compare's default
       const SmoothTrajectory p = integrate_smooth_disk(S, ref->x0, ref->v0, o.time, so);
-      if (o.quantity == ConvergeQuantity::trajectory) {
+      if (o.quantity == ConvergeQuantity::spin) {
+        const Vec3 xr = ref->path.samples.back().position;
+        const Vec3 n = reference.normal(reference.closest_point(xr));
+        const Vec3 a = ref->path.samples.back().marked, b0 = p.samples.back().marked;
+        const Vec3 b = normalized(b0 - dot(b0, n) * n);
+        L.errors.push_back(std::abs(std::atan2(dot(n, cross(a, b)), dot(a, b))));
+      } else if (o.quantity == ConvergeQuantity::trajectory) {
         double m = 0;
         const std::size_t n = std::min(p.samples.size(), ref->path.samples.size());
         for (std::size_t i = 0; i < n; ++i) m = std::max(m, norm(p.samples[i].position - ref->path.samples[i].position));
@@ -244,10 +255,13 @@ ConvergeResult run_study(const Surface& reference, const std::vector<int>& res, 
     ref->v0 = oo.velocity - dot(oo.velocity, n) * n;
     if (!(norm(ref->v0) > 0)) throw InputError("--velocity has no part tangent to the surface at the start");
     ref->v0 = ref->v0 * (norm(oo.velocity) / norm(ref->v0));
+    ref->marked0 = normalized(cross(n, ref->v0));
     SmoothDiskOptions so;
     so.mass = o.mass;
     so.spin_momentum = o.spin_momentum;
     so.sample_dt = o.time / 400;
+    so.marked = ref->marked0;
+    so.spin_rate = o.spin_momentum;
     ref->path = integrate_smooth_disk(reference, ref->x0, ref->v0, o.time, so);
   }
 
@@ -302,6 +316,7 @@ ConvergeResult run_study(const Surface& reference, const std::vector<int>& res, 
             e = c.distance_at_end;
             L.max_distances.push_back(c.max_distance);
           }
+          else if (o.quantity == ConvergeQuantity::spin) e = std::abs(c.spin_direction_error);
           else e = std::abs(c.holonomy_difference);
           L.errors.push_back(e);
         }

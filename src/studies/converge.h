@@ -10,8 +10,8 @@
 // models. smooth: each level's own reconstruction S_k against the reference, one series
 // "smooth": pointwise = max |K_jet(v) - K(closest point)|, weak = |sum over S_k's patches
 // of K phi dA - reference|, force = area-weighted RMS of L|v| (K of S_k - K) at the face
-// centroids' points of S_k, trajectory / holonomy = the smooth disk on S_k against the
-// smooth disk on the reference.
+// centroids' points of S_k, trajectory / integrated_turning / spin = the smooth disk on
+// S_k against the smooth disk on the reference.
 #pragma once
 
 #include <functional>
@@ -32,9 +32,11 @@ enum class ConvergeQuantity {
   weak,        // |sum_v Theta_v phi(v) - integral K phi dA|, phi = weak_test_function
   force,       // area-weighted RMS of L|v|B - L|v|K at face centroids (studies/compare.h)
   trajectory,  // distance mesh walk - smooth path at time T (studies/compare.h)
-  holonomy,    // |spin holonomy mesh - smooth| at time T (studies/compare.h)
+  holonomy,    // |integrated turning mesh - smooth| at time T (studies/compare.h); "integrated_turning"
+  spin,        // |spin_direction_error| at time T: the marked radius carried on both sides
 };
-// "pointwise" | "weak" | "force" | "trajectory" | "holonomy"; else UsageError.
+// "pointwise" | "weak" | "force" | "trajectory" | "integrated_turning" (alias "holonomy",
+// its name until this release) | "spin"; else UsageError.
 ConvergeQuantity parse_converge_quantity(const std::string& name);
 const char* to_string(ConvergeQuantity quantity);
 // pointwise and weak do not depend on the field model (one series, named "curvature").
