@@ -18,6 +18,9 @@ if(GG_CGAL_SOURCES)
   target_include_directories(gyrogauss_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(gyrogauss_cgal PRIVATE -Wall -Wextra)
   target_link_libraries(gyrogauss_cgal PRIVATE CGAL::CGAL Eigen3::Eigen)
+  # CGAL's Eigen-based solvers (SVD of the jet fitting, the eigen-solver of its PCA); without
+  # this CGAL falls back to an iterative eigen-solver at tolerance 1e-5.
+  target_compile_definitions(gyrogauss_cgal PRIVATE CGAL_EIGEN3_ENABLED)
   target_sources(gyrogauss_lib PRIVATE $<TARGET_OBJECTS:gyrogauss_cgal>)
 endif()
 set_target_properties(gyrogauss_lib PROPERTIES OUTPUT_NAME gyrogauss)

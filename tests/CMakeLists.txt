@@ -23,6 +23,11 @@ foreach(src ${GG_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# The jet fitter's test compares with CGAL's Monge_via_jet_fitting, built as jets.cpp is.
+if(TARGET test_jet_fit)
+  target_link_libraries(test_jet_fit PRIVATE CGAL::CGAL Eigen3::Eigen)
+  target_compile_definitions(test_jet_fit PRIVATE CGAL_EIGEN3_ENABLED)
+endif()
 # Runs the program too (a crashing importer through `gyrogauss info`), without "cli" in its name.
 if(TARGET test_import_contained)
   add_dependencies(test_import_contained gyrogauss)

@@ -29,48 +29,10 @@
 #include <random>
 #include <vector>
 
-#if __has_include(<Eigen/SVD>)
-#include <Eigen/SVD>
-#else
-#include <eigen3/Eigen/SVD>
-#endif
-
+// CGAL with its Eigen support (CGAL_EIGEN3_ENABLED, Eigen's include path: see the
+// CMakeLists.txt), as src/reconstruction/jets.cpp is built.
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/Simple_cartesian.h>
-
-#ifndef CGAL_EIGEN3_ENABLED
-#include <eigen3/Eigen/Eigenvalues>
-namespace CGAL {
-// CGAL::Eigen_diagonalize_traits (Eigen_diagonalize_traits.h), restated.
-template <unsigned int dim>
-struct Restated_eigen_diagonalize_traits {
-  using Vector = std::array<double, dim>;
-  using Matrix = std::array<double, dim * dim>;
-  using Covariance_matrix = std::array<double, dim*(dim + 1) / 2>;
-  static bool diagonalize_selfadjoint_covariance_matrix(const Covariance_matrix& cov, Vector& eigenvalues,
-                                                        Matrix& eigenvectors) {
-    Eigen::Matrix<double, dim, dim> m;
-    for (std::size_t i = 0; i < dim; ++i)
-      for (std::size_t j = i; j < dim; ++j) {
-        m(i, j) = cov[(dim * i) + j - ((i * (i + 1)) / 2)];
-        if (i != j) m(j, i) = m(i, j);
-      }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, dim, dim>> solver;
-    solver.computeDirect(m);
-    const bool ok = solver.info() == Eigen::Success;
-    for (std::size_t i = 0; i < dim; ++i) {
-      eigenvalues[i] = ok ? solver.eigenvalues()[i] : 0.0;
-      for (std::size_t j = 0; j < dim; ++j) eigenvectors[dim * i + j] = ok ? solver.eigenvectors()(j, i) : 0.0;
-    }
-    return ok;
-  }
-};
-template <>
-class Default_diagonalize_traits<double, 3> : public Restated_eigen_diagonalize_traits<3> {};
-template <>
-class Default_diagonalize_traits<double, 2> : public Restated_eigen_diagonalize_traits<2> {};
-}  // namespace CGAL
-#endif
 
 #include "reconstruction/jet_fit.h"
 #include "surfaces/analytic_surfaces.h"

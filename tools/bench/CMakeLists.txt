@@ -9,3 +9,8 @@ foreach(src ${GG_BENCH_SOURCES})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_libraries(${name} PRIVATE gyrogauss_lib benchmark::benchmark assimp::assimp)
 endforeach()
+# bench_jet_fit times CGAL's Monge_via_jet_fitting beside ours, built as jets.cpp is.
+if(TARGET bench_jet_fit)
+  target_link_libraries(bench_jet_fit PRIVATE CGAL::CGAL Eigen3::Eigen)
+  target_compile_definitions(bench_jet_fit PRIVATE CGAL_EIGEN3_ENABLED)
+endif()
