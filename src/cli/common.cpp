@@ -146,7 +146,8 @@ void add_jet_options(CLI::App* sub, JetArgs& args) {
   sub->add_option("--jet-rings", args.rings,
                   "Smallest ring neighbourhood of a jet fit, 1 (default) to 6; larger smooths a noisy scan");
   sub->add_option("--jet-fitter", args.fitter,
-                  "own (default: QR in the vertex-normal frame) or cgal (CGAL's Monge_via_jet_fitting, ~20x slower)");
+                  "own (default: QR in the vertex-normal frame) or cgal (CGAL's Monge_via_jet_fitting: ten "
+                  "times slower over a mesh)");
 }
 
 JetOptions parse_jet_args(const JetArgs& args) {
