@@ -8,14 +8,10 @@
 // plus the block folding beyond kJetFitBlockRows points, the two vector code paths agreeing
 // to the last bit, and no allocation per call.
 //
-// CGAL's fitter is used as jets.cpp builds it, with Eigen: this test is not given Eigen's
-// include path (the library links Eigen privately), so CGAL does not enable its Eigen
-// support by itself, and its Eigen_svd.h and Eigen_diagonalize_traits.h cannot be
-// included. Both are restated below, line for line (JacobiSVD with thin U and V, condition
-// = max / min singular value; SelfAdjointEigenSolver::computeDirect for the 3x3 PCA and the
-// 2x2 Weingarten map), and Default_diagonalize_traits is specialised to the latter:
-// without it CGAL falls back to its own Jacobi iteration with a 1e-5 tolerance, whose PCA
-// normal is off by ~1e-6 rad.
+// CGAL's fitter is used as jets.cpp builds it, with its Eigen support (CGAL_EIGEN3_ENABLED
+// and Eigen's include path, set for this target in tests/CMakeLists.txt): Eigen_svd for the
+// least squares and Eigen's eigen-solver for the PCA. Without that support CGAL falls back
+// to its own Jacobi iteration with a 1e-5 tolerance, whose PCA normal is off by ~1e-6 rad.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -61,25 +57,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // --- CGAL's fitter ------------------------------------------------------------------------
-struct EigenSvd {  // CGAL::Eigen_svd, restated (see the top of the file)
-  using FT = double;
-  struct Vector : Eigen::VectorXd {
-    explicit Vector(std::size_t n) : Eigen::VectorXd(Eigen::VectorXd::Zero(Eigen::Index(n))) {}
-    void set(std::size_t i, double x) { (*this)(Eigen::Index(i)) = x; }
-    double* vector() { return data(); }
-  };
-  struct Matrix : Eigen::MatrixXd {
-    Matrix(std::size_t r, std::size_t c) : Eigen::MatrixXd(Eigen::Index(r), Eigen::Index(c)) {}
-    void set(std::size_t i, std::size_t j, double x) { (*this)(Eigen::Index(i), Eigen::Index(j)) = x; }
-  };
-  static double solve(const Matrix& M, Vector& B) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    static_cast<Eigen::VectorXd&>(B) = svd.solve(Eigen::VectorXd(B));
-    return svd.singularValues().array().abs().maxCoeff() / svd.singularValues().array().abs().minCoeff();
-  }
-};
 using Kernel = CGAL::Simple_cartesian<double>;
-using Monge = CGAL::Monge_via_jet_fitting<Kernel, Kernel, EigenSvd>;
+using Monge = CGAL::Monge_via_jet_fitting<Kernel>;  // CGAL::Eigen_svd
 
 Vec3 to_vec(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
 

@@ -8,10 +8,8 @@
 // and projected onto the surface; the frame normal is the true normal turned by 3 degrees
 // (a mesh vertex normal). The benchmarks cycle through the 512 sets.
 //
-// CGAL's fitter is built as jets.cpp builds it, with Eigen (JacobiSVD for the least
-// squares, SelfAdjointEigenSolver::computeDirect for the PCA and the Weingarten map); this
-// target has no Eigen include path of its own, so CGAL's Eigen_svd.h and
-// Eigen_diagonalize_traits.h are restated here (see tests/test_jet_fit.cpp). BM_JetFit
+// CGAL's fitter is built as jets.cpp builds it, with its Eigen support (CGAL_EIGEN3_ENABLED,
+// set for this target in tools/bench/CMakeLists.txt). BM_JetFit
 // reports, besides its own rate, CGAL's time on the same sets measured right after it
 // (counters cgal_us_per_fit and speedup); BM_JetFitPortable is fit_jet's portable 2-double
 // path (fit_jet itself takes the AVX2 path where the CPU has it); BM_CgalMonge is CGAL
@@ -36,25 +34,8 @@ namespace {
 
 using namespace gg;
 
-struct EigenSvd {  // CGAL::Eigen_svd, restated
-  using FT = double;
-  struct Vector : Eigen::VectorXd {
-    explicit Vector(std::size_t n) : Eigen::VectorXd(Eigen::VectorXd::Zero(Eigen::Index(n))) {}
-    void set(std::size_t i, double x) { (*this)(Eigen::Index(i)) = x; }
-    double* vector() { return data(); }
-  };
-  struct Matrix : Eigen::MatrixXd {
-    Matrix(std::size_t r, std::size_t c) : Eigen::MatrixXd(Eigen::Index(r), Eigen::Index(c)) {}
-    void set(std::size_t i, std::size_t j, double x) { (*this)(Eigen::Index(i), Eigen::Index(j)) = x; }
-  };
-  static double solve(const Matrix& M, Vector& B) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    static_cast<Eigen::VectorXd&>(B) = svd.solve(Eigen::VectorXd(B));
-    return svd.singularValues().array().abs().maxCoeff() / svd.singularValues().array().abs().minCoeff();
-  }
-};
 using Kernel = CGAL::Simple_cartesian<double>;
-using Monge = CGAL::Monge_via_jet_fitting<Kernel, Kernel, EigenSvd>;
+using Monge = CGAL::Monge_via_jet_fitting<Kernel>;  // CGAL::Eigen_svd
 
 struct PointSet {
   std::vector<Vec3> pts;
