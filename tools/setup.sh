@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package gyrogauss needs to build, test and plot.
+# Installs every Debian 12 package gyrogauss needs to build, test and plot: the C++
+# libraries, the Python module's (pybind11, pytest, Dask), and the 3D view's (chromium for
+# its browser test, python3-vtk9 to read the VTK files back).
 # A no-op when all are there; otherwise runs apt-get update, then installs what is missing.
 set -euo pipefail
 
@@ -9,6 +11,8 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libboost-dev libboost-math-dev libtbb-dev
   python3 python3-matplotlib python3-numpy
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-distributed python3-pandas
+  python3-venv python3-vtk9 chromium time
 )
 
 missing=()
