@@ -46,6 +46,9 @@ if(GG_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python module and its pytest suite (python/, docs/python.md); skipped without pybind11.
+add_subdirectory(python)
+
 if(GG_FUZZ)
   add_subdirectory(tools/fuzz)
 endif()

@@ -24,6 +24,11 @@ if(GG_CGAL_SOURCES)
   target_sources(gyrogauss_lib PRIVATE $<TARGET_OBJECTS:gyrogauss_cgal>)
 endif()
 set_target_properties(gyrogauss_lib PROPERTIES OUTPUT_NAME gyrogauss)
+# Position-independent: the Python module (python/) links this static library into a shared object.
+set_target_properties(gyrogauss_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(TARGET gyrogauss_cgal)
+  set_target_properties(gyrogauss_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 target_include_directories(gyrogauss_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gyrogauss_lib PRIVATE -Wall -Wextra)
 # CGAL, assimp and Eigen are private: no public header of ours includes them (CGAL only

@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "mesh/load.h"
 #include "reconstruction/reconstructed_surface.h"
+#include "report/report.h"
 #include "studies/compare.h"
 #include "surfaces/surface.h"
 
@@ -78,27 +79,6 @@ void write_plot(const CompareArgs& a, const std::filesystem::path& script, const
   }
   const int rc = run_python({kPython, script.string(), traj, surf, a.plot, r.surface});
   if (rc != 0) throw InputError("--plot: " + script.string() + " failed (exit " + std::to_string(rc) + ")");
-}
-
-nlohmann::json field_json(const FieldComparison& c) {
-  return {{"field", to_string(c.kind)},
-          {"force", {{"max", c.force_max}, {"l2", c.force_l2}}},
-          {"flux", {{"max", c.flux_max}, {"density_max", c.flux_density_max}, {"density_l2", c.flux_density_l2}}},
-          {"trajectory",
-           {{"end_time", c.end_time},
-            {"stop_reason", c.stop_reason},
-            {"crossings", c.crossings},
-            {"vertex_events", c.vertex_events},
-            {"distance_at_end", c.distance_at_end},
-            {"max_distance", c.max_distance},
-            {"integrated_turning_mesh", c.holonomy_mesh},
-            {"integrated_turning_smooth", c.holonomy_smooth},
-            {"integrated_turning", c.holonomy_difference},
-            {"spin_direction_error", c.spin_direction_error},
-            // The old names of the integrated turning, kept for one release (docs/model.md section 8).
-            {"holonomy_mesh", c.holonomy_mesh},
-            {"holonomy_smooth", c.holonomy_smooth},
-            {"holonomy_difference", c.holonomy_difference}}}};
 }
 
 int run_compare(const CompareArgs& a) {
@@ -176,24 +156,9 @@ int run_compare(const CompareArgs& a) {
           << c.spin_direction_error << "\n";
   }
   if (a.json) {
-    nlohmann::json j = {{"surface", r.surface},
-                        {"resolution", mesh_file ? nlohmann::json(nullptr) : nlohmann::json(a.resolution)},
-                        {"irregular", a.irregular},
-                        {"mesh_file", mesh_file ? nlohmann::json(a.surface) : nlohmann::json(nullptr)},
-                        {"vertices", r.vertices},
-                        {"faces", r.faces},
-                        {"mean_edge_length", r.mean_edge_length},
-                        {"samples", a.samples},
-                        {"mass", o.mass},
-                        {"spin_momentum", o.spin_momentum},
-                        {"time", o.time},
-                        {"start", {{"position", to_json(r.start_position)}, {"velocity", to_json(r.start_velocity)}}},
-                        {"exact_total_flux", r.exact_total_flux},
-                        {"smooth_steps", r.smooth_steps},
-                        {"folded_faces", r.folded_faces},
-                        {"fields", nlohmann::json::array()}};
-    for (const FieldComparison& c : r.fields) j["fields"].push_back(field_json(c));
-    print_json(j);
+    // report/report.h: the same object as Python's compare().
+    print_json(nlohmann::json::parse(
+        report::compare_json(r, o, {a.surface, mesh_file, a.resolution, a.irregular, a.samples})));
     return 0;
   }
   if (mesh_file)

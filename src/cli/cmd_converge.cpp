@@ -21,6 +21,7 @@
 #include "cli/plot.h"
 #include "core/error.h"
 #include "reconstruction/jets.h"
+#include "report/report.h"
 #include "studies/converge.h"
 #include "surfaces/surface.h"
 
@@ -57,8 +58,6 @@ void write_csv(const std::string& path, const ConvergeResult& r) {
       out << "\n";
     }
 }
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 int run_converge(const ConvergeArgs& a) {
   // Usage errors first. A positional naming an existing file is a mesh: its levels are
@@ -123,52 +122,8 @@ int run_converge(const ConvergeArgs& a) {
     if (rc != 0) throw InputError("--plot: " + script.string() + " failed (exit " + std::to_string(rc) + ")");
   }
   if (a.json) {
-    nlohmann::json levels = nlohmann::json::array();
-    for (std::size_t k = 0; k < r.levels.size(); ++k) {
-      const ConvergeLevel& L = r.levels[k];
-      nlohmann::json errs = nlohmann::json::object(), orders = nlohmann::json::object();
-      for (std::size_t s = 0; s < r.series.size(); ++s) {
-        errs[r.series[s].name] = L.errors[s];
-        orders[r.series[s].name] = k > 0 ? number_or_null(r.series[s].observed_orders[k - 1]) : nullptr;
-      }
-      levels.push_back({{"level", k},
-                        {"resolution", L.resolution},
-                        {"h", L.h},
-                        {"faces", L.faces},
-                        {"error", L.errors[0]},
-                        {"observed_order", orders[r.series[0].name]},
-                        {"errors", errs},
-                        {"observed_orders", orders}});
-      if (!L.max_distances.empty()) {
-        nlohmann::json md = nlohmann::json::object();
-        for (std::size_t s = 0; s < r.series.size(); ++s) md[r.series[s].name] = L.max_distances[s];
-        levels.back()["max_distance"] = L.max_distances[0];
-        levels.back()["max_distances"] = md;
-      }
-    }
-    nlohmann::json models = nlohmann::json::array();
-    for (const ConvergeSeries& s : r.series) {
-      nlohmann::json po = nlohmann::json::array();
-      for (double p : s.observed_orders) po.push_back(number_or_null(p));
-      models.push_back({{"field", s.name}, {"observed_order", number_or_null(s.fitted_order)}, {"observed_orders", po}});
-      if (r.quantity == ConvergeQuantity::trajectory)
-        models.back()["max_distance_observed_order"] = number_or_null(s.max_distance_fitted_order);
-    }
-    print_json({{"surface", r.surface},
-                {"quantity", to_string(r.quantity)},
-                {"irregular", r.irregular},
-                {"mesh_file", mesh_file ? nlohmann::json(a.surface) : nlohmann::json(nullptr)},
-                {"geometry", a.geometry},
-                {"seed", a.seed},
-                {"time", r.time},
-                {"mass", o.mass},
-                {"spin_momentum", o.spin_momentum},
-                {"start", o.explicit_start ? nlohmann::json{{"position", {o.position.x, o.position.y, o.position.z}},
-                                                            {"velocity", {o.velocity.x, o.velocity.y, o.velocity.z}}}
-                                           : nlohmann::json{{"default", true}, {"speed", o.speed}}},
-                {"levels", levels},
-                {"observed_order", number_or_null(r.series[0].fitted_order)},
-                {"models", models}});
+    // report/report.h: the same object as Python's converge().
+    print_json(nlohmann::json::parse(report::converge_json(r, o, {a.surface, mesh_file, a.geometry, a.seed})));
     return 0;
   }
   std::printf("%s%s, quantity %s%s\n", r.surface.c_str(), r.irregular ? " irregular" : " regular",

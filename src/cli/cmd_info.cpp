@@ -6,6 +6,7 @@
 #include "cli/command.h"
 #include "cli/common.h"
 #include "mesh/mesh_info.h"
+#include "report/report.h"
 
 namespace gg::cli {
 namespace {
@@ -14,49 +15,6 @@ struct InfoArgs {
   MeshArgs mesh;
   bool json = false;
 };
-
-nlohmann::json info_json(const LoadedMesh& m, const MeshInfo& info) {
-  using nlohmann::json;
-  json comps = json::array();
-  for (const auto& c : info.components)
-    comps.push_back({{"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces},
-                     {"boundary_loops", c.boundary_loops}, {"euler_characteristic", c.euler_characteristic},
-                     {"genus", c.genus}, {"closed", c.closed}, {"area", c.area}});
-  json findings = json::array();
-  for (const auto& f : m.report.validation.findings)
-    findings.push_back({{"defect", defect_key(f.defect)}, {"count", f.count}, {"first", f.first},
-                        {"fatal", f.fatal}, {"message", f.describe()}});
-  return {
-      {"vertices", info.vertices},
-      {"faces", info.faces},
-      {"edges", info.edges},
-      {"isolated_vertices", info.isolated_vertices},
-      {"boundary_edges", info.boundary_edges},
-      {"boundary_loops", info.boundary_loops},
-      {"components", info.components.size()},
-      {"euler_characteristic", info.euler_characteristic},
-      {"genus", info.genus},
-      {"closed", info.closed},
-      // A mesh that reaches this point passed validation (or was repaired): manifold,
-      // consistently oriented, outward on closed components, no degenerate faces.
-      {"manifold", true},
-      {"oriented", true},
-      {"degenerate_faces", 0},
-      {"area", info.area},
-      {"min_edge_length", info.min_edge_length},
-      {"mean_edge_length", info.mean_edge_length},
-      {"max_edge_length", info.max_edge_length},
-      {"bbox_min", to_json(info.bbox_min)},
-      {"bbox_max", to_json(info.bbox_max)},
-      {"format", m.report.format},
-      {"meshes_merged", m.report.meshes_merged},
-      {"polygons_triangulated", m.report.polygons_triangulated},
-      {"welded_vertices", m.report.weld.merged()},
-      {"findings", findings},
-      {"repairs", m.report.repair.changes},
-      {"per_component", comps},
-  };
-}
 
 void print_table(const std::string& path, const LoadedMesh& m, const MeshInfo& info) {
   auto& o = std::cout;
@@ -101,7 +59,7 @@ void add_info(CLI::App& app, Runner& run) {
       const LoadedMesh m = load_mesh_args(args->mesh);
       const MeshInfo info = mesh_info(m.mesh);
       if (args->json)
-        print_json(info_json(m, info));
+        print_json(nlohmann::json::parse(report::info_json(m)));  // report/report.h: the same as Python's info()
       else
         print_table(args->mesh.path, m, info);
       return 0;

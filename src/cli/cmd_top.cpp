@@ -17,6 +17,7 @@
 #include "cli/plot.h"
 #include "core/error.h"
 #include "reconstruction/jets.h"
+#include "report/report.h"
 #include "studies/top_study.h"
 #include "surfaces/surface.h"
 
@@ -33,14 +34,6 @@ struct TopArgs {
   JetArgs jet;
   bool json = false;
 };
-
-nlohmann::json summary_json(const TopMotionSummary& s) {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  return {{"theta_min", num(s.theta_min)},
-          {"theta_max", num(s.theta_max)},
-          {"nutation_period", num(s.nutation_period)},
-          {"mean_precession_rate", num(s.mean_precession_rate)}};
-}
 
 void write_csv(const std::string& path, const TopStudyResult& r) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -96,29 +89,8 @@ int run_top(const TopArgs& a) {
   if (!a.plot.empty()) make_plot(script, a.plot, r, a.output);
 
   if (a.json) {
-    nlohmann::json mesh = summary_json(r.mesh);
-    mesh["final_position"] = to_json(r.mesh_final_position);
-    mesh["faces"] = r.faces;
-    mesh["crossings"] = r.crossings;
-    mesh["vertex_events"] = r.vertex_events;
-    mesh["max_relative_energy_error"] = r.max_relative_energy_error;
-    mesh["field"] = o.smooth_geometry ? "reconstruction" : a.field;
-    mesh["geometry"] = a.geometry;
-    if (o.smooth_geometry) mesh["steps"] = r.smooth_steps;
-    mesh["resolution"] = a.resolution;
-    nlohmann::json j = {
-        {"mesh", mesh},
-        {"rigid_body", summary_json(r.rigid_body)},
-        {"quadrature", summary_json(r.quadrature.summary)},
-        {"disk",
-         {{"radius", r.disk.radius},
-          {"mass", r.disk.mass},
-          {"spin_momentum", r.disk.spin_momentum},
-          {"start_speed_offset", r.start_speed_offset}}},
-        {"sample_dt", r.sample_dt},
-        {"time", a.time},
-    };
-    print_json(j);
+    // report/report.h: the same object as Python's top().
+    print_json(nlohmann::json::parse(report::top_json(r, o, {a.field, a.geometry, a.resolution, a.time})));
     return 0;
   }
   std::printf("Lagrange top as a disk on a sphere: R = %.10g, m = %.10g, L = %.10g (icosphere level %d, %llu faces, "
