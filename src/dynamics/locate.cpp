@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "core/error.h"
 
@@ -58,6 +59,36 @@ MeshPoint closest_point_on_mesh(const FaceFrames& frames, const Vec3& p) {
   return best;
 }
 
+MeshLocator MeshLocator::build(const HalfedgeMesh& mesh) {
+  MeshLocator l;
+  l.bvh_ = TriangleBvh::build(mesh);
+  l.mesh_ = &mesh;
+  return l;
+}
+
+MeshPoint MeshLocator::closest_point(const FaceFrames& frames, const Vec3& p) const {
+  if (!is_finite(p)) throw InputError("the start position must be finite");
+  if (mesh_ == nullptr) throw InputError("the mesh has no faces");
+  if (frames.num_faces() != bvh_.num_faces())
+    throw InputError("mesh locator: the face frames are not the locator's mesh's (" +
+                     std::to_string(frames.num_faces()) + " faces, the locator has " +
+                     std::to_string(bvh_.num_faces()) + ")");
+  const Index f = bvh_.closest_point(p).face;
+  // f and the faces around its corners, ranked as the scan ranks them (see locate.h).
+  MeshPoint best = closest_point_on_face(frames, f, p);
+  const auto consider = [&](Index g) {
+    if (g == best.face) return;
+    const MeshPoint m = closest_point_on_face(frames, g, p);
+    if (m.distance < best.distance || (m.distance == best.distance && g < best.face)) best = m;
+  };
+  for (const Index v : mesh_->triangle(f)) mesh_->for_each_outgoing(v, [&](Index h) { consider(h / 3); });
+  return best;
+}
+
+MeshPoint closest_point_on_mesh(const MeshLocator& locator, const FaceFrames& frames, const Vec3& p) {
+  return locator.closest_point(frames, p);
+}
+
 namespace {
 
 // A start on (within 1e-10 edge lengths of) an interior vertex: the user's direction is
@@ -103,11 +134,15 @@ void start_off_vertex(const WalkSurface& surface, WalkState& s, const Vec3& velo
 
 }  // namespace
 
-WalkState start_state(const WalkSurface& surface, const Vec3& position, const Vec3& velocity, double psi0) {
+namespace {
+
+template <class Locate>
+WalkState start_state_at(const WalkSurface& surface, const Vec3& position, const Vec3& velocity, double psi0,
+                         Locate&& locate) {
   if (!is_finite(velocity)) throw InputError("the start velocity must be finite");
   const double speed = norm(velocity);
   if (!(speed > 0)) throw InputError("the start velocity is zero: the disk needs a speed");
-  const MeshPoint m = closest_point_on_mesh(surface.frames(), position);
+  const MeshPoint m = locate(position);
   const Complex w = surface.frames().vector_to_2d(m.face, velocity);
   // Less than 1e-12 of the speed left in the plane: the direction is rounding noise.
   if (!(std::abs(w) > 1e-12 * speed))
@@ -120,6 +155,19 @@ WalkState start_state(const WalkSurface& surface, const Vec3& position, const Ve
   s.psi = psi0;
   start_off_vertex(surface, s, velocity, speed);
   return s;
+}
+
+}  // namespace
+
+WalkState start_state(const WalkSurface& surface, const Vec3& position, const Vec3& velocity, double psi0) {
+  return start_state_at(surface, position, velocity, psi0,
+                        [&](const Vec3& p) { return closest_point_on_mesh(surface.frames(), p); });
+}
+
+WalkState start_state(const WalkSurface& surface, const MeshLocator& locator, const Vec3& position,
+                      const Vec3& velocity, double psi0) {
+  return start_state_at(surface, position, velocity, psi0,
+                        [&](const Vec3& p) { return locator.closest_point(surface.frames(), p); });
 }
 
 }  // namespace gg
