@@ -31,8 +31,9 @@ set_target_properties(gyrogauss_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_options(gyrogauss_python PRIVATE -Wall -Wextra)
 target_link_libraries(gyrogauss_python PRIVATE gyrogauss_lib)
-# simulate_many (src/dynamics/simulate_many.h) runs on TBB when the library has it.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/dynamics/simulate_many.h)
+# simulate_many (src/dynamics/simulate_many.{h,cpp}, many disks on TBB): bound when the
+# library has it (both files: a header alone would leave the module with an undefined symbol).
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/dynamics/simulate_many.h AND EXISTS ${PROJECT_SOURCE_DIR}/src/dynamics/simulate_many.cpp)
   target_compile_definitions(gyrogauss_python PRIVATE GG_HAVE_SIMULATE_MANY=1)
 endif()
 

@@ -582,6 +582,14 @@ std::span<const Vec3> vec3_span(py::handle obj, const char* what, std::vector<Ve
   return storage;
 }
 
+// The shortest edge (the crossing cap of gyrogauss simulate uses it; mesh_info's value).
+double shortest_edge(const HalfedgeMesh& mesh) {
+  double e = 1e300;
+  for (const Triangle& t : mesh.triangles())
+    for (int i = 0; i < 3; ++i) e = std::min(e, norm(mesh.position(t[(i + 1) % 3]) - mesh.position(t[i])));
+  return e;
+}
+
 py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocities, double mass, double spin_momentum,
                        std::optional<double> time, std::optional<long long> crossings, std::optional<int> threads,
                        const std::string& field, py::object gravity, double axial_inertia,
@@ -635,9 +643,7 @@ py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocitie
     // The limits of gyrogauss simulate, with the fastest start's speed.
     double speed2 = 0;
     for (const Vec3& v : Vv) speed2 = std::max(speed2, norm2(v));
-    double min_edge = 1e300;
-    for (Index h = 0; h < 3 * mesh.num_faces(); ++h)
-      min_edge = std::min(min_edge, surface.face(h / 3).edge_len[h % 3]);
+    const double min_edge = shortest_edge(mesh);
     const Vec3 lo = m.bbox_min(), hi = m.bbox_max();
     const double diagonal = norm(hi - lo);
     WalkLimits limits;

@@ -9,10 +9,11 @@
 //                  STARTS.bin (k x 6 float64, position then velocity, row-major) for TIME,
 //                  the start index (MeshLocator) built once beforehand, as the Python Mesh
 //                  keeps it between calls.
-// Prints one JSON object. Not a Google Benchmark: the Python side must repeat exactly the
+// Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), meaningful for
+// THREADS = 1. Prints one JSON object. Not a Google Benchmark: the Python side must repeat exactly the
 // same calls, so both are plain loops with the same REPS.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
@@ -31,8 +32,12 @@
 #endif
 
 namespace {
+// CPU time of the calling thread: on a machine shared with other jobs it does not count
+// the time spent waiting for a core (the walks run in this thread with THREADS = 1).
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 }  // namespace
 
@@ -85,7 +90,9 @@ int main(int argc, char** argv) {
     double speed2 = 0;
     for (const Vec3& v : V) speed2 = std::max(speed2, norm2(v));
     min_edge = 1e300;
-    for (Index h = 0; h < 3 * m.mesh.num_faces(); ++h) min_edge = std::min(min_edge, surface.face(h / 3).edge_len[h % 3]);
+    for (const Triangle& t : m.mesh.triangles())
+      for (int i = 0; i < 3; ++i)
+        min_edge = std::min(min_edge, norm(m.mesh.position(t[(i + 1) % 3]) - m.mesh.position(t[i])));
     WalkLimits limits;
     limits.max_time = time;
     limits.crossing_cap_base = 1e7;

@@ -10,8 +10,10 @@ Makes (once) the 1.31M-face mesh `gyrogauss generate sphere:R=1 --resolution 8`,
   simulate_many  gyrogauss.simulate_many(mesh, P, V, 1, 1, time=T, threads=N) against the same
                  field model + walk surface + simulate_many in C++ (the start index built
                  once on both sides: the Python Mesh keeps it between calls).
-The C++ and Python runs alternate (--rounds) so that a busy machine slows both alike; the
-ratio is Python / C++ of the minima. Prints a table and one JSON line.
+Times are CPU time of the calling thread on both sides (time.thread_time, and
+CLOCK_THREAD_CPUTIME_ID in C++), so that other jobs on a shared machine do not count; hence
+--threads 1 (the default) for the measurement. The C++ and Python runs alternate
+(--rounds); the ratio is Python / C++ of the minima. Prints a table and one JSON line.
 """
 import argparse
 import json
@@ -30,9 +32,9 @@ import gyrogauss as gg
 def best_of(reps, fn):
     best = float("inf")
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     return best
 
 
