@@ -64,3 +64,7 @@ if(GG_BUILD_BENCHMARKS)
     add_subdirectory(tools/bench)
   endif()
 endif()
+
+# The 3D view: three.js embedded at build time from tools/view/node_modules (tools/setup.sh
+# installs it), and the browser tests of tests/browser (docs/view.md).
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/view/view.cmake)

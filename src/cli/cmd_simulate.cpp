@@ -2,7 +2,7 @@
 //     [--axial-inertia IA] [--gravity X,Y,Z] [--field face|linear|vertex|galerkin|jet|exact]
 //     [--reference SURFACE] [--geometry mesh|smooth] [--jet-degree D]
 //     (--time T | --crossings N) [--boundary stop|reflect] [--sample-dt DT]
-//     [-o TRAJECTORY.csv] [--json]
+//     [-o PATH.csv|PATH.vtk|PATH.ply] [--html VIEW.html] [--json]
 // The spinning disk walking across the mesh (docs/model.md, "The walk"), or with
 // --geometry smooth on the mesh's reconstructed surface (docs/model.md, "The
 // reconstructed surface").
@@ -29,6 +29,7 @@
 #include "reconstruction/smooth_walk.h"
 #include "reconstruction/surface_fields.h"
 #include "surfaces/surface.h"
+#include "view/path_output.h"
 
 namespace gg::cli {
 namespace {
@@ -39,7 +40,7 @@ constexpr double kMaxStartDistanceInDiagonals = 10.0;
 
 struct SimulateArgs {
   MeshArgs mesh;
-  std::string position, velocity, gravity, field = "face", boundary = "stop", output;
+  std::string position, velocity, gravity, field = "face", boundary = "stop", output, html;
   std::string reference, geometry = "mesh";
   JetArgs jet;
   double mass = std::numeric_limits<double>::quiet_NaN();
@@ -118,7 +119,7 @@ std::string short_number(double x) {
 // --geometry smooth: the disk on the reconstructed surface (reconstruction/smooth_walk.h),
 // the same report as the mesh walk.
 int run_smooth(const SimulateArgs& a, const LoadedMesh& m, const Vec3& position, const Vec3& velocity,
-               const Vec3& gravity, const JetOptions& jets) {
+               const Vec3& gravity, const JetOptions& jets, view::PathOutputs& outputs) {
   const MeshInfo info = mesh_info(m.mesh);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
   // A path of more than 1e5 bounding-box diagonals is refused (the smooth integrator runs
@@ -141,17 +142,14 @@ int run_smooth(const SimulateArgs& a, const LoadedMesh& m, const Vec3& position,
   o.axial_inertia = a.axial_inertia;
   o.gravity = gravity;
   o.time = *a.time;
-  o.sample_dt = a.sample_dt ? *a.sample_dt : (a.output.empty() ? 0.0 : *a.time / 1000);
+  o.sample_dt = a.sample_dt ? *a.sample_dt : (a.output.empty() && a.html.empty() ? 0.0 : *a.time / 1000);
   const SmoothWalkResult r = walk_smooth(surface, position, velocity, o);
-  if (!a.output.empty()) {
-    std::FILE* csv = std::fopen(a.output.c_str(), "w");
-    if (!csv) throw InputError(a.output + ": cannot open for writing");
-    std::fprintf(csv, "t,x,y,z,face,vx,vy,vz,psi,energy\n");
+  if (std::FILE* csv = outputs.open()) {  // -o (.csv, .vtk, .ply) and --html (view/path_output.h)
     for (const SmoothWalkSample& s : r.samples)
       std::fprintf(csv, "%.17g,%.17g,%.17g,%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g\n", s.t, s.position.x,
                    s.position.y, s.position.z, unsigned(s.face), s.velocity.x, s.velocity.y, s.velocity.z, s.psi,
                    s.energy);
-    if (std::fclose(csv) != 0) throw InputError(a.output + ": write error");
+    outputs.finish(m.mesh, a.mesh.path + ": smooth walk", "smooth walk");
   }
   const SmoothWalkSample& s0 = r.samples.front();
   const SmoothWalkSample& f = r.samples.back();
@@ -240,9 +238,11 @@ int run_simulate(const SimulateArgs& a) {
                      " samples, more than 1e8; choose a larger --sample-dt");
 
   check_output_path(a.output, "-o");  // before reading the mesh and walking
+  check_output_path(a.html, "--html");
+  view::PathOutputs outputs(a.output, a.html);  // the format of -o, three.js for --html
 
   const LoadedMesh m = load_mesh_args(a.mesh);
-  if (smooth) return run_smooth(a, m, position, velocity, gravity, sources.jets);
+  if (smooth) return run_smooth(a, m, position, velocity, gravity, sources.jets, outputs);
   const MeshInfo info = mesh_info(m.mesh);
   const FieldModel field = build_field_model(m.mesh, kind, sources);
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
@@ -284,21 +284,10 @@ int run_simulate(const SimulateArgs& a) {
   options.boundary = boundary;
   if (a.sample_dt) options.sample_dt = *a.sample_dt;
 
-  std::FILE* csv = nullptr;
-  if (!a.output.empty()) {
-    csv = std::fopen(a.output.c_str(), "w");
-    if (!csv) throw InputError(a.output + ": cannot open for writing");
-    std::fprintf(csv, "t,x,y,z,face,vx,vy,vz,psi,energy\n");
-  }
+  std::FILE* csv = outputs.open();  // -o (.csv, .vtk, .ply) and --html (view/path_output.h)
   SimulateSink sink(surface, csv, isatty(2) != 0, limits.max_time, limits.max_crossings);
-  WalkResult r;
-  try {
-    r = walk(surface, start, limits, options, &sink);
-  } catch (...) {
-    if (csv) std::fclose(csv);
-    throw;
-  }
-  if (csv && std::fclose(csv) != 0) throw InputError(a.output + ": write error");
+  const WalkResult r = walk(surface, start, limits, options, &sink);  // on a throw, outputs closes the stream
+  outputs.finish(m.mesh, a.mesh.path + ": " + to_string(kind) + " field", "walk (" + std::string(to_string(kind)) + ")");
 
   const WalkState& f = r.final;
   const double energy_final = surface.energy(f);
@@ -374,8 +363,11 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--boundary", args->boundary, "At a boundary: stop (default) or reflect (specular)");
   sub->add_option("--sample-dt", args->sample_dt, "Also sample the path every DT > 0 (closed form in the face)");
   sub->add_option("-o,--output", args->output,
-                  "Trajectory CSV: t,x,y,z,face,vx,vy,vz,psi,energy at the start, every crossing, every sample "
-                  "and the end");
+                  "Trajectory by extension: .csv (t,x,y,z,face,vx,vy,vz,psi,energy at the start, every crossing, "
+                  "every sample and the end), .vtk (ParaView polyline, t, psi, energy, face as point data) or .ply "
+                  "(MeshLab: vertices and edges)");
+  sub->add_option("--html", args->html,
+                  "Also write the 3D page of this run (docs/view.md): the mesh coloured by K, the path, the disk");
   sub->add_flag("--json", args->json, "One JSON object on stdout");
   sub->callback([args, &run] {
     run = [args] { return run_simulate(*args); };

@@ -1,6 +1,6 @@
 // gyrogauss top --I1 A --I3 B --mass M --length L --gravity G --omega3 W --theta0 T0
 //     [--phidot0 P] [--thetadot0 Q] --time T --resolution N [--field F] [--geometry mesh|smooth]
-//     [--jet-degree D] [--samples-per-period S] [-o THETA_PHI.csv] [--plot PLOT.png] [--json]
+//     [--jet-degree D] [--samples-per-period S] [-o THETA_PHI.csv] [--plot PLOT.png] [--html VIEW.html] [--json]
 // Lagrange's top from a mesh (docs/model.md, "Lagrange's top"): the disk on an icosphere
 // (or on its reconstructed surface) against the rigid-body integration and the classical
 // quadrature.
@@ -20,6 +20,8 @@
 #include "report/report.h"
 #include "studies/top_study.h"
 #include "surfaces/surface.h"
+#include "view/top_path.h"
+#include "view/view_page.h"
 
 namespace gg::cli {
 namespace {
@@ -30,7 +32,7 @@ struct TopArgs {
   double I1 = kNaN, I3 = kNaN, mass = kNaN, length = kNaN, gravity = kNaN, omega3 = kNaN, theta0 = kNaN;
   double phidot0 = 0.0, thetadot0 = 0.0, time = kNaN, samples_per_period = 400.0;
   int resolution = 5;
-  std::string field = "face", output, plot, geometry = "mesh";
+  std::string field = "face", output, plot, geometry = "mesh", html;
   JetArgs jet;
   bool json = false;
 };
@@ -83,10 +85,18 @@ int run_top(const TopArgs& a) {
                      std::to_string(kMaxIcosphereLevel));
   check_output_path(a.output, "-o");
   check_output_path(a.plot, "--plot");
+  check_output_path(a.html, "--html");
+  if (!a.html.empty()) view::require_three();
   const std::filesystem::path script = a.plot.empty() ? std::filesystem::path{} : require_plot_script("plot_top.py");
   const TopStudyResult r = run_top_study(o);
   if (!a.output.empty()) write_csv(a.output, r);
   if (!a.plot.empty()) make_plot(script, a.plot, r, a.output);
+  if (!a.html.empty()) {  // the page (docs/view.md): the walk rerun with every sample kept (view/top_path.h)
+    const view::TopMeshPath p = view::top_mesh_path(o, r);
+    view::ViewOptions vo;
+    vo.title = "Lagrange's top as the disk on an icosphere of level " + std::to_string(a.resolution);
+    view::write_view_page(a.html, p.mesh.mesh, {{"the top's disk (" + a.geometry + " walk)", p.samples}}, vo);
+  }
 
   if (a.json) {
     // report/report.h: the same object as Python's top().
@@ -142,6 +152,8 @@ void add_top(CLI::App& app, Runner& run) {
                   "Samples of the paths per nutation period (default 400, >= 8)");
   sub->add_option("-o,--output", a->output, "CSV source,t,theta,phi for mesh, rigid_body and quadrature");
   sub->add_option("--plot", a->plot, "PNG plot of theta(t), phi(t) of the three (needs python3-matplotlib)");
+  sub->add_option("--html", a->html,
+                  "The 3D page of the disk's walk on the icosphere (docs/view.md): K colour, path, spinning disk");
   sub->add_flag("--json", a->json, "One JSON object on stdout");
   sub->callback([a, &run] {
     run = [a] { return run_top(*a); };

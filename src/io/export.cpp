@@ -223,6 +223,12 @@ void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup, con
   else write_atomically(path, vtk_text(soup, attributes));
 }
 
+void write_file_atomically(const std::filesystem::path& path, const std::string& bytes) {
+  write_atomically(path, bytes);
+}
+
+void append_shortest_double(std::string& s, double x) { append_double(s, x); }
+
 // Blue (0, 0, 255) at -range, white at 0, red (255, 0, 0) at +range, linear in between
 // and clamped outside. Mirror-symmetric: the colour of -v is that of v with red and blue
 // swapped. A non-finite value is grey; range <= 0 (or non-finite) gives the sign's colour.

@@ -31,6 +31,12 @@ struct VertexAttributes {
 void write_mesh(const std::filesystem::path& path, const TriangleSoup& soup,
                 const VertexAttributes& attributes = {});
 
+// The atomic write of write_mesh (temporary file in the target's folder, then rename) and
+// its shortest round-trip decimal, for the other writers (io/path_export.h, view/).
+// Throws InputError naming the path when it cannot be written.
+void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
+void append_shortest_double(std::string& s, double x);
+
 // Diverging colour map for signed scalars: blue for -range, white for 0, red for +range.
 std::array<std::uint8_t, 3> diverging_color(double value, double range);
 
