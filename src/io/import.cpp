@@ -301,13 +301,15 @@ bool is_gltf(const std::string& ext) { return ext == ".gltf" || ext == ".glb"; }
 
 // The one path from bytes to an ImportResult, for files and for memory. `dir` is the
 // directory of the file (for a .gltf's external buffers), null for bytes from memory.
-ImportResult import_data(std::string_view data, const std::string& ext, const std::filesystem::path* dir) {
+// With `vertices_read` given, a binary STL is welded while read (import_mesh_welding).
+ImportResult import_data(std::string_view data, const std::string& ext, const std::filesystem::path* dir,
+                         std::size_t* vertices_read = nullptr) {
   if (data.empty()) throw InputError("empty file");
   ImportResult result;
   if (ext == ".obj") io_detail::read_obj(data, result);
   else if (ext == ".off") io_detail::read_off(data, result);
   else if (ext == ".ply") io_detail::read_ply(data, result);
-  else if (ext == ".stl") io_detail::read_stl(data, result);
+  else if (ext == ".stl") io_detail::read_stl(data, result, vertices_read != nullptr, vertices_read);
   else io_detail::read_gltf_assimp(data, ext == ".glb", dir, result);
   if (result.soup.triangles.empty()) throw InputError("no triangles in the file");
   if (result.soup.positions.size() >= std::size_t(kInvalidIndex))
@@ -315,7 +317,7 @@ ImportResult import_data(std::string_view data, const std::string& ext, const st
   return result;
 }
 
-ImportResult import_checked(const std::filesystem::path& path) {
+ImportResult import_checked(const std::filesystem::path& path, std::size_t* vertices_read = nullptr) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError("no such file");
@@ -327,15 +329,21 @@ ImportResult import_checked(const std::filesystem::path& path) {
   if (ec) throw InputError("cannot read the file size: " + ec.message());
   if (size == 0) throw InputError("empty file");
 
-  const FileBytes bytes = read_whole_file(path, size);
-  if (!is_gltf(ext)) return import_data(bytes.view(), ext, nullptr);
-  // assimp, on a file from anywhere: in a child process (see the decision at the top).
-  const std::filesystem::path dir = path.parent_path();
-  ImportResult result = run_contained(path.string(), [&] { return import_data(bytes.view(), ext, &dir); });
-  // The child checked these already; a result from another process is checked again.
-  if (result.soup.triangles.empty()) throw InputError("no triangles in the file");
-  if (result.soup.positions.size() >= std::size_t(kInvalidIndex))
-    throw InputError("too many vertices: " + std::to_string(result.soup.positions.size()));
+  ImportResult result;
+  {
+    const FileBytes bytes = read_whole_file(path, size);
+    if (!is_gltf(ext)) {
+      result = import_data(bytes.view(), ext, nullptr, vertices_read);
+    } else {
+      // assimp, on a file from anywhere: in a child process (see the decision at the top).
+      const std::filesystem::path dir = path.parent_path();
+      result = run_contained(path.string(), [&] { return import_data(bytes.view(), ext, &dir); });
+      // The child checked these already; a result from another process is checked again.
+      if (result.soup.triangles.empty()) throw InputError("no triangles in the file");
+      if (result.soup.positions.size() >= std::size_t(kInvalidIndex))
+        throw InputError("too many vertices: " + std::to_string(result.soup.positions.size()));
+    }
+  }  // the file's bytes are freed here, before the caller welds and validates
   return result;
 }
 
@@ -346,6 +354,22 @@ ImportResult import_mesh(const std::filesystem::path& path) {
     return import_checked(path);
   } catch (const ImporterCrash&) {
     throw;  // names the file already
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string() + ": out of memory while reading");
+  }
+}
+
+ImportResult import_mesh_welding(const std::filesystem::path& path, std::size_t& vertices_read) {
+  constexpr std::size_t kNotWelded = ~std::size_t(0);
+  std::size_t read = kNotWelded;
+  try {
+    ImportResult result = import_checked(path, &read);
+    vertices_read = read == kNotWelded ? result.soup.positions.size() : read;
+    return result;
+  } catch (const ImporterCrash&) {
+    throw;
   } catch (const InputError& e) {
     throw InputError(path.string() + ": " + e.what());
   } catch (const std::bad_alloc&) {

@@ -37,6 +37,14 @@ struct ImportResult {
 // NAME)" (without a second "PATH: " prefix).
 ImportResult import_mesh(const std::filesystem::path& path);
 
+// For the load pipeline (mesh/load.cpp): import_mesh, with the exact weld of
+// mesh/weld.h (tolerance 0) done while reading where the reader can do it: a binary STL's
+// corners are welded from the file's bytes (weld_float32_triangles), so its soup of 3
+// vertices per face is never made. `vertices_read` is set to the number of vertices the
+// file stores (the weld's vertices_before): 3 per face for a binary STL; for every other
+// format nothing is welded and it is soup.positions.size(). Same messages as import_mesh.
+ImportResult import_mesh_welding(const std::filesystem::path& path, std::size_t& vertices_read);
+
 // The same from the file's bytes in memory; `extension` names the format ("ply" or
 // ".ply", any case). Runs in this process (nothing contained: callers that want that
 // wrap it in run_contained). Messages are the problem alone, without a file name. A .gltf

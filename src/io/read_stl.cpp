@@ -14,6 +14,7 @@
 
 #include "io/huge_pages.h"
 #include "io/readers.h"
+#include "mesh/weld.h"
 
 namespace gg::io_detail {
 namespace {
@@ -91,14 +92,25 @@ void read_stl_ascii(std::string_view data, ImportResult& out) {
 
 }  // namespace
 
-void read_stl(std::string_view data, ImportResult& out) {
+void read_stl(std::string_view data, ImportResult& out, bool weld, std::size_t* vertices_read) {
   const std::size_t size = data.size();
   if (size >= kHeaderBytes + 4) {
     std::uint32_t n;
     std::memcpy(&n, data.data() + kHeaderBytes, 4);
     if constexpr (std::endian::native == std::endian::big) n = __builtin_bswap32(n);
     const std::uint64_t expected = kHeaderBytes + 4 + kTriangleBytes * std::uint64_t(n);
-    if (expected == size) return read_stl_binary(data, n, out);
+    if (expected == size) {
+      // Welded while read (the load pipeline): the same soup weld_vertices(.., 0) makes of
+      // the unwelded one, without its 3 positions per face. Not when the corner count is
+      // beyond 32-bit indices: import_data refuses that after the plain read, as before.
+      if (weld && vertices_read != nullptr && 3 * std::uint64_t(n) < std::uint64_t(kInvalidIndex)) {
+        out.format = "stl-binary";
+        weld_float32_triangles(data.data() + kHeaderBytes + 4 + 12, n, kTriangleBytes, out.soup);
+        *vertices_read = 3 * std::size_t(n);
+        return;
+      }
+      return read_stl_binary(data, n, out);
+    }
     // Not binary by size. ASCII STL starts with "solid" and is text; anything else is a
     // binary STL whose size does not match its triangle count.
     const bool starts_solid = data.substr(0, 5) == "solid";

@@ -19,7 +19,10 @@ namespace gg::io_detail {
 void read_obj(std::string_view data, ImportResult& out);
 void read_off(std::string_view data, ImportResult& out);
 void read_ply(std::string_view data, ImportResult& out);
-void read_stl(std::string_view data, ImportResult& out);
+// weld: a binary STL's corners are welded exactly while read (weld_float32_triangles),
+// `vertices_read` set to the corners stored; otherwise (and for ASCII STL) every corner
+// is its own vertex and vertices_read is left alone.
+void read_stl(std::string_view data, ImportResult& out, bool weld = false, std::size_t* vertices_read = nullptr);
 // glTF 2 (.gltf, or .glb when `binary`) through assimp, from memory. A .gltf's external
 // buffers are read relative to `dir`; with dir null (bytes not from a file) they are
 // refused.

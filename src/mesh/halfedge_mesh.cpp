@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "io/huge_pages.h"
 #include "mesh/edge_table.h"
 
 namespace gg {
@@ -24,7 +25,16 @@ HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup) {
   return build(std::move(soup), et);
 }
 
-HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, const EdgeTable& et) {
+HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, const EdgeTable& et) { return build_impl(std::move(soup), et, nullptr); }
+
+HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, EdgeTable&& edges) {
+  return build_impl(std::move(soup), edges, &edges);
+}
+
+// `owned` (== &et) when the edge table is the caller's to give up: its corner_edge array
+// becomes edge_ (no copy, no second array), and the rest of it is freed as soon as the
+// twins are known, so that the table and the mesh are not both resident at their peak.
+HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, EdgeTable* owned) {
   const Index nv = Index(soup.positions.size());
   const Index nf = Index(soup.triangles.size());
   for (Index f = 0; f < nf; ++f) {
@@ -47,16 +57,25 @@ HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, const EdgeTable& et) {
     if (k == 1) ++nb;
   }
   const Index ni = 3 * nf;
+  // The big arrays on huge pages (io/huge_pages.h): first-touching them page by page
+  // was a fifth of loading a 1.31M-face mesh on the project's VM.
+  reserve_huge(m.twin_, ni + nb);
+  reserve_huge(m.tail_, ni + nb);
+  reserve_huge(m.edge_halfedge_, ne);
   m.twin_.assign(ni + nb, kInvalidIndex);
   m.tail_.resize(ni + nb);
-  m.edge_.resize(ni + nb);
   m.edge_halfedge_.resize(ne);
   m.boundary_next_.assign(nb, kInvalidIndex);
   m.boundary_prev_.assign(nb, kInvalidIndex);
-  for (Index h = 0; h < ni; ++h) {
-    m.tail_[h] = corner_tail(soup, h);
-    m.edge_[h] = et.corner_edge[h];
+  if (owned != nullptr) {
+    m.edge_ = std::move(owned->corner_edge);  // edge of interior halfedge h = corner_edge[h]
+    m.edge_.resize(ni + nb);
+  } else {
+    reserve_huge(m.edge_, ni + nb);
+    m.edge_.resize(ni + nb);
+    for (Index h = 0; h < ni; ++h) m.edge_[h] = et.corner_edge[h];
   }
+  for (Index h = 0; h < ni; ++h) m.tail_[h] = corner_tail(soup, h);
 
   // Twins; a boundary halfedge for each edge with one face. Its tail is the interior
   // halfedge's head.
@@ -84,6 +103,11 @@ HalfedgeMesh HalfedgeMesh::build(TriangleSoup soup, const EdgeTable& et) {
                          " (several boundary fans meet there)");
       slot = b;
     }
+  }
+  if (owned != nullptr) {  // the table is done with: corners, offsets, ends
+    std::vector<Index>().swap(owned->corners);
+    std::vector<Index>().swap(owned->offsets);
+    std::vector<std::array<Index, 2>>().swap(owned->ends);
   }
   // Boundary loops: the boundary halfedge b = (u -> w) continues with the boundary
   // halfedge leaving w.

@@ -28,6 +28,9 @@ class HalfedgeMesh {
   static HalfedgeMesh build(TriangleSoup soup);
   // The same with the soup's edge table already built (EdgeTable::build(soup)).
   static HalfedgeMesh build(TriangleSoup soup, const EdgeTable& edges);
+  // The same, consuming the edge table (left empty): its arrays are reused or freed as
+  // the build goes, which lowers the peak memory of a load (mesh/load.cpp).
+  static HalfedgeMesh build(TriangleSoup soup, EdgeTable&& edges);
 
   Index num_vertices() const { return Index(positions_.size()); }
   Index num_faces() const { return Index(triangles_.size()); }
@@ -92,6 +95,7 @@ class HalfedgeMesh {
   TriangleSoup soup() const { return {positions_, triangles_}; }
 
  private:
+  static HalfedgeMesh build_impl(TriangleSoup soup, const EdgeTable& edges, EdgeTable* owned);
   std::vector<Vec3> positions_;
   std::vector<Triangle> triangles_;
   std::vector<Index> twin_;

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "io/huge_pages.h"
 #include "mesh/edge_table.h"
 
 namespace gg {
@@ -26,7 +27,9 @@ std::string edge_name(Index a, Index b) {
 // root is its lowest element.
 struct DisjointSets {
   std::vector<Index> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) {
+  explicit DisjointSets(std::size_t n) {
+    reserve_huge(parent, n);
+    parent.resize(n);
     for (std::size_t i = 0; i < n; ++i) parent[i] = Index(i);
   }
   Index find(Index x) {
@@ -138,7 +141,31 @@ Finding make_finding(Defect d, std::size_t count, std::string first) {
 
 }  // namespace
 
+namespace {
+
+// True when the orientation of the triangle projected on axes (i, j) is certainly not
+// zero: Shewchuk's static error bound for orient2d (|det - exact| <= (3 + 16 eps) eps
+// (|l| + |r|), here rounded up to 4 eps), valid when no product underflows into the
+// subnormals by more than the bound can absorb (hence bound >= 1e-280) and nothing
+// overflows (then the bound is inf or NaN and the test fails). A false answer decides
+// nothing: CGAL's exact predicate does.
+inline bool surely_not_flat_2d(const Vec3& a, const Vec3& b, const Vec3& c, int i, int j) {
+  const double l = (a[i] - c[i]) * (b[j] - c[j]);
+  const double r = (a[j] - c[j]) * (b[i] - c[i]);
+  const double det = l - r;
+  const double bound = 4.440892098500626e-16 * (std::abs(l) + std::abs(r));  // 4 * 2^-53
+  return bound >= 1e-280 && std::abs(det) > bound;
+}
+
+}  // namespace
+
 bool is_exactly_collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Three points are collinear exactly when all three axis projections of the triangle
+  // have orientation zero; a projection that is certainly not flat settles it without
+  // CGAL's interval arithmetic (which switches the rounding mode: it was most of the
+  // cost of validating a clean mesh's faces). Same answers: the filter only proves.
+  if (surely_not_flat_2d(a, b, c, 0, 1) || surely_not_flat_2d(a, b, c, 1, 2) || surely_not_flat_2d(a, b, c, 2, 0))
+    return false;
   return CGAL::collinear(Kernel::Point_3(a.x, a.y, a.z), Kernel::Point_3(b.x, b.y, b.z),
                          Kernel::Point_3(c.x, c.y, c.z));
 }

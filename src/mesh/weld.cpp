@@ -37,6 +37,19 @@ inline std::uint64_t hash3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
   return h;
 }
 
+// A cheaper hash of three coordinates' bits for the exact pass (its table is looked up
+// once per vertex, the full hash3 cost a third of the pass): three multiplications by
+// odd constants, then one splitmix-style fold. Slots are taken from the low bits.
+inline std::uint64_t hash_bits3(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  std::uint64_t h = a * 0x9e3779b97f4a7c15ULL;
+  h ^= (b * 0xc2b2ae3d27d4eb4fULL) >> 7;
+  h ^= (c * 0x165667b19e3779f9ULL) >> 13;
+  h ^= h >> 31;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 29;
+  return h;
+}
+
 // Bit pattern of a coordinate with -0.0 folded onto +0.0 (x + 0.0 does exactly that).
 inline std::uint64_t coordinate_bits(double x) { return std::bit_cast<std::uint64_t>(x + 0.0); }
 
@@ -64,7 +77,9 @@ std::vector<Index> weld_exact_pass(std::vector<Vec3>& positions) {
   std::vector<Index> new_index;
   reserve_huge(new_index, n);
   new_index.resize(n);
-  std::size_t size = table_size_for(std::min<std::size_t>(n, 1u << 15));
+  // Sized for every vertex being distinct (OBJ, PLY, OFF: no growth) up to 2M vertices;
+  // beyond, for a closed mesh's share of distinct corners (n / 6), growing from there.
+  std::size_t size = table_size_for(n <= (std::size_t(1) << 21) ? n : n / 6);
   std::vector<Index> table;
   reserve_huge(table, table_size_for(n));  // address space only: growing never reallocates
   table.resize(size, kInvalidIndex);
@@ -78,7 +93,7 @@ std::vector<Index> weld_exact_pass(std::vector<Vec3>& positions) {
   constexpr std::size_t kRecent = std::size_t(1) << 14;
   std::vector<RecentEntry> recent(kRecent);
   auto key_hash = [](const Vec3& p) {
-    return hash3(coordinate_bits(p.x), coordinate_bits(p.y), coordinate_bits(p.z));
+    return hash_bits3(coordinate_bits(p.x), coordinate_bits(p.y), coordinate_bits(p.z));
   };
   std::size_t kept = 0;
   for (std::size_t v = 0; v < n; ++v) {
@@ -89,7 +104,7 @@ std::vector<Index> weld_exact_pass(std::vector<Vec3>& positions) {
       continue;
     }
     const std::uint64_t bx = coordinate_bits(p.x), by = coordinate_bits(p.y), bz = coordinate_bits(p.z);
-    const std::uint64_t h = hash3(bx, by, bz);
+    const std::uint64_t h = hash_bits3(bx, by, bz);
     auto same = [&](Index u) {
       const Vec3& q = positions[u];
       return coordinate_bits(q.x) == bx && coordinate_bits(q.y) == by && coordinate_bits(q.z) == bz;
@@ -131,6 +146,9 @@ std::vector<Index> weld_exact_pass(std::vector<Vec3>& positions) {
     }
   }
   positions.resize(kept);
+  // Give back the merged vertices' storage (an unwelded STL's soup: 94 MB for 15.7 MB
+  // kept at 1.31M faces); the copy costs less than keeping it resident.
+  if (positions.capacity() > kept + kept / 4 + 1024) positions.shrink_to_fit();
   return new_index;
 }
 
@@ -245,7 +263,107 @@ WeldResult weld_tolerance(TriangleSoup& soup, double tolerance) {
   return result;
 }
 
+// Hash of a float32 triple's (folded) bits: two multiplications and a fold; the slot is
+// taken from the low bits after the fold mixes the high ones down.
+inline std::uint64_t hash_f32(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+  std::uint64_t h = (std::uint64_t(x) | (std::uint64_t(y) << 32)) * 0x9e3779b97f4a7c15ULL;
+  h ^= (std::uint64_t(z) + 0x632be59bd9b4e019ULL) * 0xc2b2ae3d27d4eb4fULL;
+  h ^= h >> 29;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 32;
+  return h;
+}
+
+inline std::uint32_t load_u32_le(const char* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  if constexpr (std::endian::native == std::endian::big) v = __builtin_bswap32(v);
+  return v;
+}
+
 }  // namespace
+
+WeldResult weld_float32_triangles(const char* first, std::size_t faces, std::size_t face_stride, TriangleSoup& out) {
+  const std::size_t n = 3 * faces;
+  if (out.positions.size() + n >= std::size_t(kInvalidIndex))
+    throw InputError("too many vertices to weld: " + std::to_string(out.positions.size() + n));
+  WeldResult result;
+  result.vertices_before = n;
+  std::vector<Vec3>& positions = out.positions;
+  std::vector<Triangle>& triangles = out.triangles;
+  const std::size_t base = positions.size();
+  // A closed mesh has about F/2 vertices (n/6): reserved with a little slack so that a
+  // sphere's F/2 + 2 does not double the array; soups grow by doubling.
+  reserve_huge(positions, base + n / 6 + n / 64 + 64);
+  reserve_huge(triangles, triangles.size() + faces);
+  // The table holds the folded key beside the new index, so a probe compares in the
+  // slot it lands on (one cache miss, not two). It grows by doubling at load 1/2 and
+  // is rehashed from itself.
+  struct Entry {
+    std::uint32_t x, y, z;
+    Index index;  // kInvalidIndex: empty
+  };
+  std::size_t size = table_size_for(std::min<std::size_t>(n / 6 + 64, std::size_t(1) << 26));
+  std::vector<Entry> table;
+  reserve_huge(table, size);
+  table.assign(size, Entry{0, 0, 0, kInvalidIndex});
+  std::size_t mask = size - 1;
+  // Recently seen corners, direct-mapped (64 KB): an STL repeats a corner in the
+  // neighbouring triangles, most lookups end here.
+  constexpr std::size_t kRecent = std::size_t(1) << 12;
+  std::vector<Entry> recent(kRecent, Entry{0, 0, 0, kInvalidIndex});
+  std::size_t kept = 0;
+  auto fold = [](std::uint32_t b) { return b == 0x80000000u ? 0u : b; };  // -0 -> +0
+  auto widen = [](std::uint32_t b) { return double(std::bit_cast<float>(b)); };
+  for (std::size_t f = 0; f < faces; ++f) {
+    const char* c = first + f * face_stride;
+    Triangle t;
+    for (int k = 0; k < 3; ++k, c += 12) {
+      const std::uint32_t bx = load_u32_le(c), by = load_u32_le(c + 4), bz = load_u32_le(c + 8);
+      constexpr std::uint32_t kExponent = 0x7f800000u;
+      if ((bx & kExponent) == kExponent || (by & kExponent) == kExponent || (bz & kExponent) == kExponent) {
+        positions.push_back(Vec3{widen(bx), widen(by), widen(bz)});  // NaN / Inf: never merged
+        t[k] = Index(base + kept++);
+        continue;
+      }
+      const std::uint32_t x = fold(bx), y = fold(by), z = fold(bz);
+      const std::uint64_t h = hash_f32(x, y, z);
+      Entry& r = recent[(h >> 40) & (kRecent - 1)];
+      if (r.index != kInvalidIndex && r.x == x && r.y == y && r.z == z) {
+        t[k] = r.index;
+        continue;
+      }
+      std::size_t slot = h & mask;
+      while (table[slot].index != kInvalidIndex && !(table[slot].x == x && table[slot].y == y && table[slot].z == z))
+        slot = (slot + 1) & mask;
+      Index index = table[slot].index;
+      if (index == kInvalidIndex) {
+        index = Index(base + kept++);
+        table[slot] = Entry{x, y, z, index};
+        positions.push_back(Vec3{widen(bx), widen(by), widen(bz)});
+        if (2 * kept > size) {  // grow: re-insert from the old table
+          std::vector<Entry> old;
+          old.swap(table);
+          size *= 2;
+          mask = size - 1;
+          reserve_huge(table, size);
+          table.assign(size, Entry{0, 0, 0, kInvalidIndex});
+          for (const Entry& e : old) {
+            if (e.index == kInvalidIndex) continue;
+            std::size_t s = hash_f32(e.x, e.y, e.z) & mask;
+            while (table[s].index != kInvalidIndex) s = (s + 1) & mask;
+            table[s] = e;
+          }
+        }
+      }
+      r = Entry{x, y, z, index};
+      t[k] = index;
+    }
+    triangles.push_back(t);
+  }
+  result.vertices_after = kept;
+  return result;
+}
 
 WeldResult weld_vertices(TriangleSoup& soup, double tolerance) {
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))

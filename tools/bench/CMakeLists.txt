@@ -14,3 +14,7 @@ if(TARGET bench_jet_fit)
   target_link_libraries(bench_jet_fit PRIVATE CGAL::CGAL Eigen3::Eigen)
   target_compile_definitions(bench_jet_fit PRIVATE CGAL_EIGEN3_ENABLED)
 endif()
+# assimp_read: the plain assimp read (Triangulate | ValidateDataStructure) that
+# tools/bench/import_vs_assimp.sh times beside `gyrogauss info`, as a whole process.
+add_executable(assimp_read ${CMAKE_CURRENT_SOURCE_DIR}/assimp_read.cpp)
+target_link_libraries(assimp_read PRIVATE assimp::assimp)
