@@ -2,6 +2,14 @@
 # python3-pybind11), numpy arrays in and out. Built into <build>/python/ so that
 # `PYTHONPATH=<build>/python python3 -c "import gyrogauss"` works from the build tree.
 # Without pybind11 (or Python's headers) the rest of the build goes on and says so.
+# Not in a sanitizer or fuzzing build: an ASan-instrumented module cannot be imported by an
+# uninstrumented python3 (the sanitizer runtime must be loaded first).
+if(GG_SANITIZE OR GG_FUZZ)
+  message(STATUS "gyrogauss Python module: skipped in a sanitizer build (GG_SANITIZE / GG_FUZZ)")
+  set(GG_PYTHON_MODULE OFF PARENT_SCOPE)
+  return()
+endif()
+
 # Debian's interpreter (the one with numpy, pytest, Dask) unless one is named with
 # -DPython3_EXECUTABLE: a python3 earlier on PATH (pyenv, conda) usually lacks them.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
