@@ -906,7 +906,7 @@ namespace {
 // Barycentric coordinates in the face's own 2D frame (rounding relative to the face's
 // size, not to the model's coordinates, so tiny faces are judged fairly).
 double min_barycentric_2d(const WalkSurface& S, const WalkState& st) {
-  const Complex* c = S.frames().corners(st.face);
+  const auto c = S.frames().corners(st.face);
   auto cross2 = [](Complex a, Complex b) { return a.real() * b.imag() - a.imag() * b.real(); };
   const double twice_area = cross2(c[1] - c[0], c[2] - c[0]);
   double m = 1;

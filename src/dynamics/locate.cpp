@@ -21,7 +21,7 @@ Complex closest_on_segment(Complex a, Complex b, Complex q) {
 }  // namespace
 
 MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p) {
-  const Complex* c = frames.corners(f);
+  const auto c = frames.corners(f);
   const Complex q = frames.to_2d(f, p);
   const double height = dot(p - frames.origin(f), frames.normal(f));
   // Inside test: left of all three counter-clockwise edges.

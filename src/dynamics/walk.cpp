@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "io/huge_pages.h"
 
 namespace gg {
 
@@ -31,6 +32,102 @@ const char* to_string(StopReason reason) {
   return "unknown";
 }
 
+namespace {
+
+// The locality order of the walk's arrays (docs/performance.md, "The walk's memory"): faces
+// sorted by the Morton code of their centroids (21 bits per axis in the bounding box),
+// ties by the mesh's index, by a least-significant-digit radix sort (16-bit digits). A
+// path's next face is then usually a few records away, on the same huge page.
+std::vector<Index> morton_slots(const HalfedgeMesh& mesh) {
+  const Index nf = mesh.num_faces();
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+  for (const Vec3& p : pos) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const double scale = extent > 0 && std::isfinite(extent) ? double((1u << 21) - 1) / (3.0 * extent) : 0.0;
+  auto spread = [](std::uint64_t x) {  // 21 bits -> every third bit
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  auto quantize = [&](double c, double l) {
+    const double q = (c - 3.0 * l) * scale;
+    return std::uint64_t(q > 0 ? std::min(q, double((1u << 21) - 1)) : 0.0);
+  };
+  std::vector<std::uint64_t> key(nf), key2(nf);
+  std::vector<Index> order(nf), order2(nf);
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    const Vec3 c = pos[t[0]] + pos[t[1]] + pos[t[2]];
+    key[f] = spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
+    order[f] = f;
+  }
+  std::vector<Index> count(1u << 16);
+  for (int shift = 0; shift < 64; shift += 16) {
+    std::fill(count.begin(), count.end(), 0);
+    for (Index f = 0; f < nf; ++f) ++count[(key[f] >> shift) & 0xffff];
+    Index sum = 0;
+    for (Index& c : count) { const Index n = c; c = sum; sum += n; }
+    for (Index f = 0; f < nf; ++f) {
+      const Index d = count[(key[f] >> shift) & 0xffff]++;
+      key2[d] = key[f];
+      order2[d] = order[f];
+    }
+    key.swap(key2);
+    order.swap(order2);
+  }
+  std::vector<Index> slot(nf);  // reuse order2's storage would alias; one more F array
+  for (Index w = 0; w < nf; ++w) slot[order[w]] = w;
+  return slot;
+}
+
+// The face of a packed record as the exit searches read it: corners, edge directions and
+// lengths exactly as WalkFace holds them (corner 0 is the frame's origin, corner 1 on its
+// x-axis, so edge 0 runs along (1, 0)).
+struct FaceView {
+  const PackedWalkFace* p;
+  Complex acceleration;
+
+  Complex corner(int i) const {
+    return i == 0 ? Complex(0.0, 0.0) : (i == 1 ? Complex(p->c1x, 0.0) : Complex(p->c2x, p->c2y));
+  }
+  Complex edge_dir(int i) const {
+    return i == 0 ? Complex(p->c1x > 0 ? 1.0 : 0.0, 0.0) : (i == 1 ? Complex(p->d1x, p->d1y) : Complex(p->d2x, p->d2y));
+  }
+  double inv_edge_len(int i) const { return p->inv_len[i]; }
+  double edge_len(int i) const { return i == 0 ? p->c1x : std::abs(corner((i + 1) % 3) - corner(i)); }
+  double diameter() const { return p->diameter; }
+  double omega() const { return p->omega; }
+  double inv_omega() const { return p->inv_omega; }
+};
+
+inline double grazing_band(const FaceView& F, int i) {
+  return std::max(1e-12, kEdgeDirectionNoise * F.diameter() * F.inv_edge_len(i));
+}
+
+inline FaceView view(const WalkSurface& S, Index w) {
+  const Complex* acc = S.packed_acceleration();
+  return {S.packed() + w, acc ? acc[w] : Complex(0.0, 0.0)};
+}
+
+// Corner angle at corner i of a record, atan2(|a x b|, a.b) in the face plane (docs/model.md
+// section 3), as the surface has always computed it.
+inline double packed_corner_angle(const FaceView& F, int i) {
+  const Complex a = F.corner((i + 1) % 3) - F.corner(i), b = F.corner((i + 2) % 3) - F.corner(i);
+  return std::atan2(std::abs(a.real() * b.imag() - a.imag() * b.real()), a.real() * b.real() + a.imag() * b.imag());
+}
+
+}  // namespace
+
 WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
                                const Vec3& gravity) {
   if (!(disk.mass > 0) || !std::isfinite(disk.mass)) throw InputError("the mass must be positive and finite");
@@ -41,56 +138,133 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   WalkSurface s;
   s.mesh_ = &mesh;
   s.field_ = &field;
-  s.frames_ = FaceFrames::build(mesh);
-  s.transport_ = FaceTransport::build(mesh, s.frames_);
   s.disk_ = disk;
   s.gravity_ = gravity;
   s.has_gravity_ = norm2(gravity) > 0;
   const Index nf = mesh.num_faces();
-  s.faces_.resize(nf);
-  s.crossings_.resize(3 * std::size_t(nf));
-  s.corner_angle_.resize(3 * std::size_t(nf));
-  s.vertex_angle_sum_.assign(mesh.num_vertices(), 0.0);
-  for (Index f = 0; f < nf; ++f) {
-    WalkFace& w = s.faces_[f];
+  s.slot_of_face_ = morton_slots(mesh);
+  const auto& slot = s.slot_of_face_;
+  s.packed_.reserve(nf);
+  advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
+  s.packed_.resize(nf);  // default-initialised: every field is written below
+  const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
+  if (any_gravity) s.acceleration_.resize(nf);
+  // Pass 1, with the frames: the face's own geometry (corners, edges, omega, gravity).
+  s.frames_ = FaceFrames::build(mesh, [&](Index f, const FaceFrame& fr) {
+    PackedWalkFace& w = s.packed_[slot[f]];
+    w.face = f;
+    const Complex* corner = fr.corner;
+    w.c1x = corner[1].real();
+    w.c2x = corner[2].real();
+    w.c2y = corner[2].imag();
     double diameter = 0;
+    Complex dir[3];
     for (int i = 0; i < 3; ++i) {
-      w.corner[i] = s.frames_.corner(f, i);
+      const Complex e = corner[(i + 1) % 3] - corner[i];
+      const double len = std::abs(e);
+      w.inv_len[i] = 1.0 / len;
+      dir[i] = len > 0 ? e / len : Complex(0, 0);
+      diameter = std::max(diameter, len);
     }
-    for (int i = 0; i < 3; ++i) {
-      const Complex e = w.corner[(i + 1) % 3] - w.corner[i];
-      w.edge_len[i] = std::abs(e);
-      w.inv_edge_len[i] = 1.0 / w.edge_len[i];
-      w.edge_dir[i] = w.edge_len[i] > 0 ? e / w.edge_len[i] : Complex(0, 0);
-      diameter = std::max(diameter, w.edge_len[i]);
-      // Corner angle by atan2(|a x b|, a.b) (docs/model.md section 3), in the face plane.
-      const Complex a = e, b = w.corner[(i + 2) % 3] - w.corner[i];
-      const double angle = std::atan2(std::abs(a.real() * b.imag() - a.imag() * b.real()),
-                                      a.real() * b.real() + a.imag() * b.imag());
-      s.corner_angle_[3 * f + Index(i)] = angle;
-      s.vertex_angle_sum_[mesh.triangle(f)[i]] += angle;
-    }
+    w.d1x = dir[1].real(), w.d1y = dir[1].imag();
+    w.d2x = dir[2].real(), w.d2y = dir[2].imag();
     w.diameter = diameter;
     // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
     // where it is only used as a scale.
-    w.cyclotron_frequency = disk.spin_momentum * field.face_mean(f) / disk.mass;
+    w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
     // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
     // omega to 0 keeps 1/omega finite where it is used.
-    if (std::abs(w.cyclotron_frequency) < 1e-290) w.cyclotron_frequency = 0;
-    w.inv_cyclotron_frequency = 1.0 / w.cyclotron_frequency;
-    w.acceleration = s.frames_.vector_to_2d(f, gravity);
+    if (std::abs(w.omega) < 1e-290) w.omega = 0;
+    w.inv_omega = 1.0 / w.omega;
+    if (any_gravity) s.acceleration_[slot[f]] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
+  });
+  // Pass 2: the crossings, the transport rotation of docs/model.md section 5 computed as
+  // FaceTransport::build computes it (same expressions, same bits), each interior edge
+  // once for both of its halfedges.
+  for (Index f = 0; f < nf; ++f) {
+    PackedWalkFace& w = s.packed_[slot[f]];
     for (int i = 0; i < 3; ++i) {
       const Index h = 3 * f + Index(i);
-      WalkCrossing& c = s.crossings_[h];
       const Index t = mesh.twin(h);
       if (mesh.is_boundary_halfedge(t)) {
-        c = {Complex(1, 0), 0.0, kInvalidIndex};
-      } else {
-        c = {s.transport_.rotation(h), principal_angle(s.transport_.rotation(h)), t};
+        w.rot[i][0] = 1.0, w.rot[i][1] = 0.0, w.angle[i] = 0.0, w.twin[i] = kInvalidIndex;
+        continue;
       }
+      const Index g = t / 3;
+      const int j = int(t % 3);
+      w.twin[i] = 3 * slot[g] + Index(j);
+      if (t < h) continue;  // done from the twin's side
+      const Vec3 edge = mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h));
+      const Complex d_f = s.frames_.vector_to_2d(f, edge), d_g = s.frames_.vector_to_2d(g, edge);
+      Complex rho = d_g * std::conj(d_f);
+      const double r = std::abs(rho);
+      rho = r > 0 ? rho / r : Complex{1.0, 0.0};
+      const Complex back = std::conj(rho);
+      PackedWalkFace& u = s.packed_[slot[g]];
+      w.rot[i][0] = rho.real(), w.rot[i][1] = rho.imag();
+      w.angle[i] = principal_angle(rho);
+      u.rot[j][0] = back.real(), u.rot[j][1] = back.imag();
+      u.angle[j] = principal_angle(back);
     }
   }
   return s;
+}
+
+WalkFace WalkSurface::face(Index f) const {
+  const FaceView F = view(*this, slot_of_face_[f]);
+  WalkFace w;
+  for (int i = 0; i < 3; ++i) {
+    w.corner[i] = F.corner(i);
+    w.edge_dir[i] = F.edge_dir(i);
+    w.edge_len[i] = F.edge_len(i);
+    w.inv_edge_len[i] = F.inv_edge_len(i);
+  }
+  w.cyclotron_frequency = F.omega();
+  w.inv_cyclotron_frequency = F.inv_omega();
+  w.acceleration = F.acceleration;
+  w.diameter = F.diameter();
+  return w;
+}
+
+WalkCrossing WalkSurface::crossing(Index h) const {
+  const PackedWalkFace& p = packed_[slot_of_face_[h / 3]];
+  const int i = int(h % 3);
+  const Index t = p.twin[i];
+  return {Complex(p.rot[i][0], p.rot[i][1]), p.angle[i],
+          t == kInvalidIndex ? kInvalidIndex : 3 * packed_[t / 3].face + t % 3};
+}
+
+double WalkSurface::corner_angle(Index h) const {
+  return packed_corner_angle(view(*this, slot_of_face_[h / 3]), int(h % 3));
+}
+
+namespace {
+// The angle sum at vertex v, summed in the order of the mesh's faces from 0 (as the
+// surface once summed it face by face, so that the value is the same to the bit).
+double angle_sum_at(const WalkSurface& S, Index v) {
+  const HalfedgeMesh& mesh = S.mesh();
+  std::array<std::pair<Index, double>, 64> small;
+  std::vector<std::pair<Index, double>> big;
+  std::size_t n = 0;
+  mesh.for_each_outgoing(v, [&](Index h) {
+    const std::pair<Index, double> c{h / 3, packed_corner_angle(view(S, S.slot_of_face(h / 3)), int(h % 3))};
+    if (n < small.size()) small[n] = c;
+    else { if (big.empty()) big.assign(small.begin(), small.end()); big.push_back(c); }
+    ++n;
+  });
+  auto* first = big.empty() ? small.data() : big.data();
+  std::sort(first, first + n);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k) sum += first[k].second;
+  return sum;
+}
+}  // namespace
+
+double WalkSurface::vertex_angle_sum(Index v) const { return angle_sum_at(*this, v); }
+
+std::size_t WalkSurface::memory_bytes() const {
+  return packed_.capacity() * sizeof(PackedWalkFace) + slot_of_face_.capacity() * sizeof(Index) +
+         acceleration_.capacity() * sizeof(Complex);
 }
 
 double WalkSurface::energy(const WalkState& st) const {
@@ -110,17 +284,17 @@ struct FaceExit {
 };
 
 // Signed distance of p to edge i, positive inside (the face is counter-clockwise).
-inline double edge_distance(const WalkFace& F, int i, Complex p) {
-  const Complex r = p - F.corner[i];
-  return F.edge_dir[i].real() * r.imag() - F.edge_dir[i].imag() * r.real();  // Im(conj(dir) r)
+inline double edge_distance(const FaceView& F, int i, Complex p) {
+  const Complex r = p - F.corner(i);
+  return F.edge_dir(i).real() * r.imag() - F.edge_dir(i).imag() * r.real();  // Im(conj(dir) r)
 }
 // Inward normal component of a vector.
-inline double inward_component(const WalkFace& F, int i, Complex w) {
-  return F.edge_dir[i].real() * w.imag() - F.edge_dir[i].imag() * w.real();
+inline double inward_component(const FaceView& F, int i, Complex w) {
+  return F.edge_dir(i).real() * w.imag() - F.edge_dir(i).imag() * w.real();
 }
 // The distance used for the exit search: zero on the edges we stand on (mask), and never
 // negative (rounding can put a point 1e-17 outside; a negative d0 would hide the root).
-inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask) {
+inline double start_distance(const FaceView& F, int i, Complex p, unsigned mask) {
   return (mask >> i) & 1u ? 0.0 : std::max(0.0, edge_distance(F, i, p));
 }
 // The grazing band (walk.h, grazing_band): a direction within it of an edge runs along
@@ -132,14 +306,14 @@ inline double start_distance(const WalkFace& F, int i, Complex p, unsigned mask)
 // pointing out by less than the band leaves the face by at most band * l = max(1e-12 l,
 // 64 eps D) before the next exit.
 // Whether the inward speed P of velocity v is within edge i's grazing band.
-inline bool grazing(const WalkFace& F, int i, double P, Complex v) {
+inline bool grazing(const FaceView& F, int i, double P, Complex v) {
   const double band = grazing_band(F, i);
   return P * P <= band * band * std::norm(v);
 }
 // A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
 // through it beyond the grazing band, and never right after a vertex (the straightest
 // direction points inside).
-inline bool zero_root_exits(const WalkFace& F, int i, double inward_speed, Complex v, bool at_vertex) {
+inline bool zero_root_exits(const FaceView& F, int i, double inward_speed, Complex v, bool at_vertex) {
   return !at_vertex && inward_speed < 0 && !grazing(F, i, inward_speed, v);
 }
 
@@ -163,7 +337,7 @@ inline double half_angle(double n, double d) {
 // atan2, for the winner only).
 // Inlined into the walk loop: when GCC stopped doing so on its own (a larger exit search
 // beside it), the face model ran at 0.81x (bench_walk).
-[[gnu::always_inline]] inline FaceExit arc_exit(const WalkFace& F, Complex p0, Complex v0, double omega, unsigned mask) {
+[[gnu::always_inline]] inline FaceExit arc_exit(const FaceView& F, Complex p0, Complex v0, double omega, unsigned mask) {
   const bool at_vertex = std::popcount(mask) >= 2;
   const double Om = std::abs(omega);
   const double sigma = omega > 0 ? 1.0 : -1.0;
@@ -172,7 +346,7 @@ inline double half_angle(double n, double d) {
   double best_num = 0, best_den = 0;
   int best = -1;
   for (int i = 0; i < 3; ++i) {
-    const Complex dir = F.edge_dir[i];
+    const Complex dir = F.edge_dir(i);
     const double zr = dir.real() * v0.real() + dir.imag() * v0.imag();  // conj(dir) v0
     const double zi = dir.real() * v0.imag() - dir.imag() * v0.real();
     const double P = zi, Q = sigma * zr;
@@ -233,16 +407,16 @@ inline double half_angle(double n, double d) {
   const double k = 2.0 * best_num / r2;
   // D = e^{i omega t} - 1 (omega t = sigma phi).
   const Complex D(-k * best_num, sigma * k * best_den);
-  x.t = 2.0 * half_angle(best_num, best_den) * std::abs(F.inv_cyclotron_frequency);
+  x.t = 2.0 * half_angle(best_num, best_den) * std::abs(F.inv_omega());
   // p = p0 + v0 D / (i omega) = p0 - i v0 D / omega.
   const Complex vD = v0 * D;
-  x.position = p0 + Complex(vD.imag(), -vD.real()) * F.inv_cyclotron_frequency;
+  x.position = p0 + Complex(vD.imag(), -vD.real()) * F.inv_omega();
   x.velocity = v0 + vD;
   return x;
 }
 
 // Straight line (no field, no acceleration): d(t) = d0 + P t.
-FaceExit line_exit(const WalkFace& F, Complex p0, Complex v0, unsigned mask) {
+FaceExit line_exit(const FaceView& F, Complex p0, Complex v0, unsigned mask) {
   const bool at_vertex = std::popcount(mask) >= 2;
   FaceExit x;
   for (int i = 0; i < 3; ++i) {
@@ -259,7 +433,7 @@ FaceExit line_exit(const WalkFace& F, Complex p0, Complex v0, unsigned mask) {
 
 // Parabola (no field, constant acceleration a): d(t) = d0 + P t + alpha t^2 / 2, roots
 // by the stable quadratic formula.
-FaceExit parabola_exit(const WalkFace& F, Complex p0, Complex v0, Complex a, unsigned mask) {
+FaceExit parabola_exit(const FaceView& F, Complex p0, Complex v0, Complex a, unsigned mask) {
   const bool at_vertex = std::popcount(mask) >= 2;
   FaceExit x;
   for (int i = 0; i < 3; ++i) {
@@ -310,7 +484,7 @@ inline double safe_step(double d, double dd, double acc) {
 // (a grazing dip shallower than ~acc h_min^2 / 8 could be missed there), then each
 // bracketed sign change is polished by toms748.
 template <class Motion>
-FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v0, unsigned mask, double acc,
+FaceExit bracketed_exit(const FaceView& F, Motion& motion, Complex p0, Complex v0, unsigned mask, double acc,
                         double vmax, double t_max) {
   const bool at_vertex = std::popcount(mask) >= 2;
   double t = 0, d[3], d_start[3];
@@ -323,7 +497,7 @@ FaceExit bracketed_exit(const WalkFace& F, Motion& motion, Complex p0, Complex v
       return x;
     }
   }
-  const double h_min = 1e-9 * F.diameter / vmax;
+  const double h_min = 1e-9 * F.diameter() / vmax;
   for (int iter = 0; iter < 1000000 && t < t_max; ++iter) {
     // Per edge: no crossing before the safe step; a crossing for sure by the root of the
     // upper bound d + d' s + acc s^2 / 2. If the edge that must be crossed soonest is
@@ -387,11 +561,11 @@ struct TrochoidMotion {
 };
 
 // Barycentric coordinates (b1, b2) of a point of face F: distances to the opposite edges
-// over the altitudes.
-inline std::pair<double, double> barycentric12(const WalkFace& F, Complex p) {
-  const Complex e0 = F.corner[1] - F.corner[0], e2 = F.corner[2] - F.corner[0];
+// over the altitudes (len0, len2: the lengths of edges 0 and 2).
+inline std::pair<double, double> barycentric12(const FaceView& F, double len0, double len2, Complex p) {
+  const Complex e0 = F.corner(1) - F.corner(0), e2 = F.corner(2) - F.corner(0);
   const double twice_area = e0.real() * e2.imag() - e0.imag() * e2.real();
-  return {edge_distance(F, 2, p) * F.edge_len[2] / twice_area, edge_distance(F, 0, p) * F.edge_len[0] / twice_area};
+  return {edge_distance(F, 2, p) * len2 / twice_area, edge_distance(F, 0, p) * len0 / twice_area};
 }
 
 // The in-face ODE of a linearly varying field (linear, galerkin):
@@ -405,21 +579,22 @@ struct OdeMotion {
       boost::numeric::odeint::controlled_runge_kutta<boost::numeric::odeint::runge_kutta_dopri5<State>>>;
   static constexpr double kTolerance = 1e-12;
 
-  const WalkFace* F;
+  FaceView F;
+  double len0, len2;           // edges 0 and 2
   const double* corner_field;  // three corner values
   double coupling;             // L / m
   Complex a, p0;
   Stepper stepper;
 
-  OdeMotion(const WalkFace& face, const double* corners, double l_over_m, Complex accel, Complex start, Complex v0)
-      : F(&face), corner_field(corners), coupling(l_over_m), a(accel), p0(start),
+  OdeMotion(const FaceView& face, const double* corners, double l_over_m, Complex accel, Complex start, Complex v0)
+      : F(face), len0(face.edge_len(0)), len2(face.edge_len(2)), corner_field(corners), coupling(l_over_m), a(accel), p0(start),
         stepper(boost::numeric::odeint::make_dense_output(kTolerance, kTolerance,
                                                           boost::numeric::odeint::runge_kutta_dopri5<State>())) {
     const double speed = std::abs(v0) + 1e-300;
-    stepper.initialize(State{0.0, 0.0, v0.real(), v0.imag()}, 0.0, 0.05 * face.diameter / speed);
+    stepper.initialize(State{0.0, 0.0, v0.real(), v0.imag()}, 0.0, 0.05 * face.diameter() / speed);
   }
   void operator()(const State& x, State& dx, double) const {
-    const auto [b1, b2] = barycentric12(*F, p0 + Complex(x[0], x[1]));
+    const auto [b1, b2] = barycentric12(F, len0, len2, p0 + Complex(x[0], x[1]));
     const double k = corner_field[0] + b1 * (corner_field[1] - corner_field[0]) + b2 * (corner_field[2] - corner_field[0]);
     const double w = coupling * k;
     dx = {x[2], x[3], -w * x[3] + a.real(), w * x[2] + a.imag()};
@@ -440,10 +615,24 @@ struct OdeMotion {
 struct MotionBounds {
   double vmax, acc;
 };
-inline MotionBounds motion_bounds(const WalkFace& F, double max_abs_omega, Complex v0, Complex a) {
-  const double vmax = std::sqrt(std::norm(v0) + 2.0 * std::abs(a) * F.diameter) * (1 + 1e-12);
+inline MotionBounds motion_bounds(const FaceView& F, double max_abs_omega, Complex v0, Complex a) {
+  const double vmax = std::sqrt(std::norm(v0) + 2.0 * std::abs(a) * F.diameter()) * (1 + 1e-12);
   return {vmax, max_abs_omega * vmax + std::abs(a)};
 }
+
+// Inside this file a WalkState's face is a slot of the locality order (WalkSurface::
+// slot_of_face); the public entry points convert from and to the mesh's numbering.
+inline Index mesh_face(const WalkSurface& S, Index w) { return S.packed()[w].face; }
+inline WalkCrossing slot_crossing(const WalkSurface& S, Index h) {
+  const PackedWalkFace& p = S.packed()[h / 3];
+  const int i = int(h % 3);
+  return {Complex(p.rot[i][0], p.rot[i][1]), p.angle[i], p.twin[i]};
+}
+inline double slot_corner_angle(const WalkSurface& S, Index h) {
+  return packed_corner_angle(view(S, h / 3), int(h % 3));
+}
+inline Index next_in_face(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
+inline Index prev_in_face(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
 double max_abs_omega(const WalkSurface& S, Index f) {
   const double* c = S.field().face_corners(f);
@@ -453,11 +642,11 @@ double max_abs_omega(const WalkSurface& S, Index f) {
 
 // The exit from the current face: the solver the field model and gravity call for.
 FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, double t_max) {
-  const WalkFace& F = S.face(st.face);
+  const FaceView F = view(S, st.face);
   const Complex a = F.acceleration;
   const bool accelerated = a != Complex(0.0, 0.0);
   if (S.field().constant_in_face()) {
-    const double omega = F.cyclotron_frequency;
+    const double omega = F.omega();
     if (!accelerated) return omega == 0 ? line_exit(F, st.position, st.velocity, mask)
                                         : arc_exit(F, st.position, st.velocity, omega, mask);
     if (omega == 0) return parabola_exit(F, st.position, st.velocity, a, mask);
@@ -465,9 +654,10 @@ FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, dou
     const MotionBounds b = motion_bounds(F, std::abs(omega), st.velocity, a);
     return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
   }
-  const double* corners = S.field().face_corners(st.face);
+  const Index f = mesh_face(S, st.face);
+  const double* corners = S.field().face_corners(f);
   OdeMotion m(F, corners, S.disk().spin_momentum / S.disk().mass, a, st.position, st.velocity);
-  const MotionBounds b = motion_bounds(F, max_abs_omega(S, st.face), st.velocity, a);
+  const MotionBounds b = motion_bounds(F, max_abs_omega(S, f), st.velocity, a);
   return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
 }
 
@@ -478,20 +668,20 @@ FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, dou
 // the velocity. Returns the new entry mask (the two edges at the vertex).
 unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
   const HalfedgeMesh& mesh = S.mesh();
-  const Index v = mesh.triangle(st.face)[corner];
-  const WalkFace& F = S.face(st.face);
+  const Index v = mesh.triangle(mesh_face(S, st.face))[corner];
+  const FaceView F = view(S, st.face);
   Index h = 3 * st.face + Index(corner);
   const double speed = std::abs(st.velocity);
   const Complex back = -st.velocity / speed;
-  double beta = std::arg(back * std::conj(F.edge_dir[corner]));
-  beta = std::clamp(beta, 0.0, S.corner_angle(h));
-  double r = 0.5 * S.vertex_angle_sum(v) + beta;  // from the first edge of the current corner
+  double beta = std::arg(back * std::conj(F.edge_dir(corner)));
+  beta = std::clamp(beta, 0.0, slot_corner_angle(S, h));
+  double r = 0.5 * angle_sum_at(S, v) + beta;  // from the first edge of the current corner
   double turned = 0;
   Complex rot(1.0, 0.0);
-  for (int guard = 0; guard < 100000 && r > S.corner_angle(h); ++guard) {
-    r -= S.corner_angle(h);
-    const Index hp = mesh.prev(h);  // from the corner's second edge into the next face ccw
-    const WalkCrossing& c = S.crossing(hp);
+  for (int guard = 0; guard < 100000 && r > slot_corner_angle(S, h); ++guard) {
+    r -= slot_corner_angle(S, h);
+    const Index hp = prev_in_face(h);  // from the corner's second edge into the next face ccw
+    const WalkCrossing c = slot_crossing(S, hp);
     turned += c.angle;
     rot *= c.rotation;
     h = c.twin;
@@ -501,15 +691,15 @@ unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
   // turns left, docs/model.md section 4), not the one it would leave at once through that
   // edge, which would send it straight back into this vertex.
   constexpr double kAlongEdge = 1e-12;  // rad
-  const double omega = S.face(h / 3).cyclotron_frequency;
+  const double omega = S.packed()[h / 3].omega;
   if (r <= kAlongEdge && omega < 0) {  // along the corner's first edge, turning right
-    const WalkCrossing& c = S.crossing(h);  // into the face clockwise before
+    const WalkCrossing c = slot_crossing(S, h);  // into the face clockwise before
     turned += c.angle;
     rot *= c.rotation;
-    h = mesh.next(c.twin);
-    r = S.corner_angle(h);
-  } else if (r >= S.corner_angle(h) - kAlongEdge && omega > 0) {  // along the second, turning left
-    const WalkCrossing& c = S.crossing(mesh.prev(h));  // into the face counter-clockwise after
+    h = next_in_face(c.twin);
+    r = slot_corner_angle(S, h);
+  } else if (r >= slot_corner_angle(S, h) - kAlongEdge && omega > 0) {  // along the second, turning left
+    const WalkCrossing c = slot_crossing(S, prev_in_face(h));  // into the face counter-clockwise after
     turned += c.angle;
     rot *= c.rotation;
     h = c.twin;
@@ -517,28 +707,28 @@ unsigned pass_vertex(const WalkSurface& S, WalkState& st, int corner) {
   }
   const Index g = h / 3;
   const int j = int(h % 3);
+  const FaceView G = view(S, g);
   const Complex v_in_g = rot * st.velocity;  // the incoming velocity transported ccw
-  const Complex v_out = speed * S.face(g).edge_dir[j] * std::polar(1.0, r);
+  const Complex v_out = speed * G.edge_dir(j) * std::polar(1.0, r);
   const double delta = std::arg(v_out / v_in_g);
   st.psi += turned + delta;
   st.holonomy += turned + delta;
   st.face = g;
-  st.position = S.face(g).corner[j];
+  st.position = G.corner(j);
   st.velocity = v_out;
   return (1u << j) | (1u << ((j + 2) % 3));
 }
 
-}  // namespace
-
-WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau) {
+// advance_in_face on a state whose face is a slot.
+WalkState advance_in_slot(const WalkSurface& S, const WalkState& st, double tau) {
   WalkState out = st;
-  const WalkFace& F = S.face(st.face);
+  const FaceView F = view(S, st.face);
   InFaceState e;
   if (S.field().constant_in_face()) {
-    e = cyclotron_motion(st.position, st.velocity, F.acceleration, F.cyclotron_frequency, tau);
+    e = cyclotron_motion(st.position, st.velocity, F.acceleration, F.omega(), tau);
   } else {
-    OdeMotion m(F, S.field().face_corners(st.face), S.disk().spin_momentum / S.disk().mass, F.acceleration,
-                st.position, st.velocity);
+    OdeMotion m(F, S.field().face_corners(mesh_face(S, st.face)), S.disk().spin_momentum / S.disk().mass,
+                F.acceleration, st.position, st.velocity);
     while (m.stepper.current_time() < tau) m.stepper.do_step(std::ref(m));
     e = m.at(tau);
     e.position += st.position;
@@ -550,19 +740,25 @@ WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau)
   return out;
 }
 
-namespace {
+inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
+  st.face = mesh_face(S, st.face);
+  return st;
+}
 
 // The walk is memory-bound on large meshes (the next face's record is a cache miss):
-// start loading the three neighbours while the exit is being computed.
-inline void prefetch_neighbours(const WalkSurface& S, Index f) {
+// start loading the three neighbours' records (three lines each) while the exit is being
+// computed. (A second ring, prefetched from a stored list of each face's 2-ring, measured
+// no faster on the 1.31M-face wander and cost 24 bytes per face: not kept.)
+inline void prefetch_neighbours(const WalkSurface& S, Index w) {
+  const PackedWalkFace* base = S.packed();
+  const PackedWalkFace& p = base[w];
   for (int i = 0; i < 3; ++i) {
-    const Index t = S.crossing(3 * f + Index(i)).twin;
+    const Index t = p.twin[i];
     if (t == kInvalidIndex) continue;
-    const char* p = reinterpret_cast<const char*>(&S.face(t / 3));
-    __builtin_prefetch(p);
-    __builtin_prefetch(p + 64);
-    __builtin_prefetch(p + 128);
-    __builtin_prefetch(&S.crossing(t - t % 3));
+    const char* q = reinterpret_cast<const char*>(base + t / 3);
+    __builtin_prefetch(q);
+    __builtin_prefetch(q + 64);
+    __builtin_prefetch(q + 128);
   }
 }
 
@@ -575,15 +771,15 @@ enum class FaceChange { crossed_edge, passed_vertex, reflected, stopped };
 // entry mask (the new face's edges the disk stands on).
 FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOptions& options, unsigned& mask) {
   const HalfedgeMesh& mesh = S.mesh();
-  const WalkFace& F = S.face(st.face);
+  const FaceView F = view(S, st.face);
   // Where on the edge: lambda in [0, 1] from corner e to corner e+1.
   const double lambda =
-      std::clamp((std::conj(F.edge_dir[e]) * (st.position - F.corner[e])).real() * F.inv_edge_len[e], 0.0, 1.0);
+      std::clamp((std::conj(F.edge_dir(e)) * (st.position - F.corner(e))).real() * F.inv_edge_len(e), 0.0, 1.0);
   const int corner =
       lambda < options.vertex_tolerance ? e : (lambda > 1.0 - options.vertex_tolerance ? (e + 1) % 3 : -1);
   if (corner >= 0) {  // through a vertex
-    st.position = F.corner[corner];
-    if (!mesh.is_boundary_vertex(mesh.triangle(st.face)[corner])) {
+    st.position = F.corner(corner);
+    if (!mesh.is_boundary_vertex(mesh.triangle(mesh_face(S, st.face))[corner])) {
       mask = pass_vertex(S, st, corner);
       return FaceChange::passed_vertex;
     }
@@ -598,41 +794,50 @@ FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOpti
     st.velocity = -st.velocity;
     if (!(inward_component(F, corner, st.velocity) > 0 && inward_component(F, before, st.velocity) > 0)) {
       // Non-zero: the corner angle is below pi (zero-area faces are refused).
-      const Complex bisector = F.edge_dir[corner] - F.edge_dir[before];
+      const Complex bisector = F.edge_dir(corner) - F.edge_dir(before);
       st.velocity = (std::abs(st.velocity) / std::abs(bisector)) * bisector;
     }
     mask = (1u << corner) | (1u << before);
     return FaceChange::reflected;
   }
-  const WalkCrossing& c = S.crossing(3 * st.face + Index(e));
-  if (c.twin == kInvalidIndex) {  // a boundary edge
-    st.position = F.corner[e] + lambda * (F.corner[(e + 1) % 3] - F.corner[e]);
+  const PackedWalkFace& P = *F.p;
+  const Index twin = P.twin[e];
+  if (twin == kInvalidIndex) {  // a boundary edge
+    st.position = F.corner(e) + lambda * (F.corner((e + 1) % 3) - F.corner(e));
     if (options.boundary == BoundaryPolicy::stop) return FaceChange::stopped;
     // Specular reflection: flip the velocity's component along the inward normal i dir.
-    st.velocity -= 2.0 * inward_component(F, e, st.velocity) * (Complex(0.0, 1.0) * F.edge_dir[e]);
+    st.velocity -= 2.0 * inward_component(F, e, st.velocity) * (Complex(0.0, 1.0) * F.edge_dir(e));
     mask = 1u << e;
     return FaceChange::reflected;
   }
   // Discrete parallel transport into the neighbour g: the same point of the edge (at
   // lambda from g's corner j+1, which is f's corner e), the velocity and the spin's
   // reference direction rotated by rho_h.
-  const int j = int(c.twin % 3);
-  const WalkFace& G = S.face(c.twin / 3);
-  const Complex from = G.corner[(j + 1) % 3];
-  st.position = from + lambda * (G.corner[j] - from);
-  st.velocity = c.rotation * st.velocity;
-  st.psi += c.angle;
-  st.holonomy += c.angle;
-  st.face = c.twin / 3;
+  const int j = int(twin % 3);
+  const FaceView G = view(S, twin / 3);
+  const Complex from = G.corner((j + 1) % 3);
+  st.position = from + lambda * (G.corner(j) - from);
+  st.velocity = Complex(P.rot[e][0], P.rot[e][1]) * st.velocity;
+  st.psi += P.angle[e];
+  st.holonomy += P.angle[e];
+  st.face = twin / 3;
   mask = 1u << j;
   return FaceChange::crossed_edge;
 }
 
 }  // namespace
 
+WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau) {
+  if (st.face >= S.mesh().num_faces()) throw InputError("advance_in_face: face out of range");
+  WalkState in = st;
+  in.face = S.slot_of_face(st.face);
+  return to_mesh_numbering(S, advance_in_slot(S, in, tau));
+}
+
 // The walk (docs/model.md section 6), one face per iteration: find the exit (section 9), emit
 // the samples on the way, move to the exit with psi growing at omega_a (section 4), then
-// leave the face (transport, vertex or boundary).
+// leave the face (transport, vertex or boundary). Inside, st.face is a slot of the
+// locality order; every sample and the result are in the mesh's numbering.
 WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
                 WalkSampleSink* sink) {
   if (start.face >= S.mesh().num_faces()) throw InputError("walk: start face out of range");
@@ -643,14 +848,15 @@ WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& 
   const double dt_sample = options.sample_dt > 0 ? options.sample_dt : kInf;
   WalkResult res;
   WalkState st = start;
+  st.face = S.slot_of_face(start.face);
   unsigned mask = 0;  // edges of the current face the disk stands on (none at the start)
   int zero_time_run = 0;
   double next_sample = dt_sample;
   auto emit = [&](SampleKind kind, const WalkState& s) {
-    if (sink) sink->on_sample({kind, s});
+    if (sink) sink->on_sample({kind, to_mesh_numbering(S, s)});
   };
   auto finish = [&](StopReason reason) {
-    res.final = st;
+    res.final = to_mesh_numbering(S, st);
     res.stop_reason = reason;
     emit(SampleKind::end, st);
     return res;
@@ -664,10 +870,10 @@ WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& 
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
     if (sink && span < kInf)
       for (; next_sample < st.t + span; next_sample += dt_sample)
-        emit(SampleKind::interval, advance_in_face(S, st, next_sample - st.t));
+        emit(SampleKind::interval, advance_in_slot(S, st, next_sample - st.t));
     if (x.edge < 0 || !(x.t <= remaining)) {  // the limit comes first, or no exit at all
       if (remaining == kInf) return finish(StopReason::trapped);
-      st = advance_in_face(S, st, remaining);
+      st = advance_in_slot(S, st, remaining);
       st.t = limits.max_time;
       return finish(StopReason::time_limit);
     }

@@ -19,8 +19,13 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -108,7 +113,8 @@ struct WalkResult {
   StopReason stop_reason = StopReason::time_limit;
 };
 
-// What the inner loop reads, per face (array of structs: one cache line and a half).
+// The geometry of one face as the walk sees it, in the face's frame (a value: WalkSurface
+// stores it packed, see PackedWalkFace below, and rebuilds this on request).
 struct WalkFace {
   Complex corner[3];    // corners in the face frame
   Complex edge_dir[3];  // unit direction of edge i (corner i -> i+1); inward normal = i * dir
@@ -136,6 +142,50 @@ struct WalkCrossing {
   Index twin;           // interior twin halfedge 3g + j, kInvalidIndex on the boundary
 };
 
+// What one face crossing reads, packed into three 64-byte cache lines per face (192 bytes;
+// docs/performance.md, "The walk's memory"): line 0 the exit search (the face's corners
+// (0,0), (c1x,0), (c2x,c2y) in its frame, the directions of edges 1 and 2, edge 0's being
+// (1,0), and omega), line 1 the crossing (transport rotations, twins in slot numbering,
+// the face's mesh index), line 2 the rest (rotation angles, 1/edge lengths, diameter,
+// 1/omega). Every value is the one the unpacked WalkFace / WalkCrossing hold, bit for bit.
+struct alignas(64) PackedWalkFace {
+  double c1x, c2x, c2y;
+  double d1x, d1y, d2x, d2y;
+  double omega;
+  double rot[3][2];
+  Index twin[3];  // slot halfedge 3w + j of the neighbour, kInvalidIndex on the boundary
+  Index face;     // the mesh's face index of this slot
+  double angle[3];
+  double inv_len[3];
+  double diameter;
+  double inv_omega;
+};
+static_assert(sizeof(PackedWalkFace) == 192);
+
+// An allocator that default-initialises (no zero-fill of records about to be written).
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// Everything the walk reads, precomputed once. The walk's own arrays are stored in a
+// locality order (faces along a Morton curve of their centroids, so that a face's
+// neighbours are near it in memory; docs/performance.md, "The walk's memory"), but every
+// index this class and walk() take or return is the mesh's own (the file's) numbering:
+// faces, halfedges 3f + i and vertices are converted at the boundary of the API.
+// Read-only after build: walk() may run concurrently on one surface from many threads.
 class WalkSurface {
  public:
   // Keeps references to mesh and field (they must outlive the surface). gravity is a 3D
@@ -146,33 +196,46 @@ class WalkSurface {
   const HalfedgeMesh& mesh() const { return *mesh_; }
   const FieldModel& field() const { return *field_; }
   const FaceFrames& frames() const { return frames_; }
-  const FaceTransport& transport() const { return transport_; }
+  // The transport maps of the mesh (built on each call: the walk keeps its own packed
+  // copy of the rotations, and the translations only the tests and studies need).
+  FaceTransport transport() const { return FaceTransport::build(*mesh_, frames_); }
   const DiskParameters& disk() const { return disk_; }
   const Vec3& gravity() const { return gravity_; }
   bool has_gravity() const { return has_gravity_; }
 
-  const WalkFace& face(Index f) const { return faces_[f]; }
-  const WalkCrossing& crossing(Index h) const { return crossings_[h]; }
-  double corner_angle(Index h) const { return corner_angle_[h]; }  // at corner h%3 of face h/3
-  double vertex_angle_sum(Index v) const { return vertex_angle_sum_[v]; }
+  // Face f / halfedge h / vertex v in the mesh's numbering. face() and crossing() return
+  // the same values the walk uses, unpacked (twin in the mesh's numbering).
+  WalkFace face(Index f) const;
+  WalkCrossing crossing(Index h) const;
+  double corner_angle(Index h) const;  // at corner h%3 of face h/3, atan2(|a x b|, a.b)
+  // Sum of the corner angles at v (computed on each call, in the order of the mesh's faces).
+  double vertex_angle_sum(Index v) const;
 
   // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
 
+  // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
+  Index slot_of_face(Index f) const { return slot_of_face_[f]; }
+  Index face_of_slot(Index w) const { return packed_[w].face; }
+  // Bytes held by the walk's own arrays (not the mesh, field or frames).
+  std::size_t memory_bytes() const;
+
+  // Internal (walk.cpp): the packed records, in slot order.
+  const PackedWalkFace* packed() const { return packed_.data(); }
+  const Complex* packed_acceleration() const { return acceleration_.data(); }
+
  private:
   const HalfedgeMesh* mesh_ = nullptr;
   const FieldModel* field_ = nullptr;
   FaceFrames frames_;
-  FaceTransport transport_;
   DiskParameters disk_;
   Vec3 gravity_;
   bool has_gravity_ = false;
-  std::vector<WalkFace> faces_;            // F
-  std::vector<WalkCrossing> crossings_;    // 3F
-  std::vector<double> corner_angle_;       // 3F
-  std::vector<double> vertex_angle_sum_;   // V
+  std::vector<PackedWalkFace, DefaultInitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
+  std::vector<Index> slot_of_face_;         // F: mesh face -> slot
+  std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
 };
 
 // Walks from `start` (a state inside start.face, velocity tangent) until a limit.

@@ -2,10 +2,12 @@
 // along its first edge p1 - p0, y-axis n_f x e_x. A point or tangent vector of the face
 // is a std::complex<double> (x + i y) in this frame, so a rotation is a unit complex
 // number. In-face computation (the walk, transport) is 2D; 3D comes back through
-// to_3d / vector_to_3d. Flat arrays, built once; accessors are inline for the walk.
+// to_3d / vector_to_3d.
 #pragma once
 
+#include <array>
 #include <complex>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -16,6 +18,19 @@ namespace gg {
 
 using Complex = std::complex<double>;
 
+// One face's frame, computed from the exact positions (what FaceFrames::build stores, and
+// what the accessors that are not stored recompute, to the bit).
+struct FaceFrame {
+  Vec3 x_axis, y_axis, normal;
+  double area;
+  Complex corner[3];
+};
+FaceFrame face_frame(const Vec3& p0, const Vec3& p1, const Vec3& p2);
+
+// Stores only the two axes per face (48 bytes); the origin is the mesh's first vertex of
+// the face, and the normal, area and corners are recomputed exactly on each call (the
+// walk keeps its own packed copy of the corners: docs/performance.md, "The walk's memory").
+// Keeps a reference to the mesh, which must outlive it.
 class FaceFrames {
  public:
   FaceFrames() = default;
@@ -23,35 +38,67 @@ class FaceFrames {
   // A degenerate face (zero area) gets normal (0,0,0) and y-axis (0,0,0), so its
   // corners collapse onto the x-axis; a zero-length first edge also leaves the x-axis
   // (0,0,0). Loaded meshes have none (validation refuses them).
-  static FaceFrames build(const HalfedgeMesh& mesh);
+  static FaceFrames build(const HalfedgeMesh& mesh) {
+    return build(mesh, [](Index, const FaceFrame&) {});
+  }
+  // The same, handing each face's full frame to per_face(f, frame) as it is computed.
+  template <class PerFace>
+  static FaceFrames build(const HalfedgeMesh& mesh, PerFace&& per_face);
 
-  Index num_faces() const { return Index(area_.size()); }
+  Index num_faces() const { return Index(axes_.size()); }
 
   // Corner i of face f in f's frame: corner 0 at (0,0), corner 1 at (|e0|, 0), corner 2
   // at (x2, y2) with y2 >= 0 (the face is counter-clockwise seen from its normal).
-  Complex corner(Index f, int i) const { return corners_[3 * f + Index(i)]; }
-  // The three corners of face f, contiguous: corners(f)[0..2].
-  const Complex* corners(Index f) const { return corners_.data() + 3 * f; }
-  // All corners, flat: corner i of face f at index 3f + i (= its outgoing halfedge).
-  std::span<const Complex> all_corners() const { return corners_; }
+  Complex corner(Index f, int i) const { return frame(f).corner[i]; }
+  // The three corners of face f.
+  std::array<Complex, 3> corners(Index f) const {
+    const FaceFrame fr = frame(f);
+    return {fr.corner[0], fr.corner[1], fr.corner[2]};
+  }
 
-  const Vec3& origin(Index f) const { return origin_[f]; }
-  const Vec3& x_axis(Index f) const { return x_axis_[f]; }
-  const Vec3& y_axis(Index f) const { return y_axis_[f]; }
-  const Vec3& normal(Index f) const { return normal_[f]; }
-  double area(Index f) const { return area_[f]; }
+  const Vec3& origin(Index f) const { return mesh_->position(mesh_->triangle(f)[0]); }
+  const Vec3& x_axis(Index f) const { return axes_[f].x; }
+  const Vec3& y_axis(Index f) const { return axes_[f].y; }
+  Vec3 normal(Index f) const { return frame(f).normal; }
+  double area(Index f) const { return frame(f).area; }
+  // Everything about face f, recomputed.
+  FaceFrame frame(Index f) const {
+    const Triangle& t = mesh_->triangle(f);
+    return face_frame(mesh_->position(t[0]), mesh_->position(t[1]), mesh_->position(t[2]));
+  }
 
   // Frame coordinates -> 3D point / vector, and back (orthogonal projection onto the
   // face's plane for a 3D point or vector not in it).
-  Vec3 to_3d(Index f, Complex p) const { return origin_[f] + p.real() * x_axis_[f] + p.imag() * y_axis_[f]; }
-  Vec3 vector_to_3d(Index f, Complex w) const { return w.real() * x_axis_[f] + w.imag() * y_axis_[f]; }
-  Complex to_2d(Index f, const Vec3& p) const { return vector_to_2d(f, p - origin_[f]); }
-  Complex vector_to_2d(Index f, const Vec3& w) const { return {dot(w, x_axis_[f]), dot(w, y_axis_[f])}; }
+  Vec3 to_3d(Index f, Complex p) const { return origin(f) + p.real() * axes_[f].x + p.imag() * axes_[f].y; }
+  Vec3 vector_to_3d(Index f, Complex w) const { return w.real() * axes_[f].x + w.imag() * axes_[f].y; }
+  Complex to_2d(Index f, const Vec3& p) const { return vector_to_2d(f, p - origin(f)); }
+  Complex vector_to_2d(Index f, const Vec3& w) const { return {dot(w, axes_[f].x), dot(w, axes_[f].y)}; }
+
+  std::size_t memory_bytes() const { return axes_.capacity() * sizeof(Axes); }
 
  private:
-  std::vector<Complex> corners_;  // 3F
-  std::vector<Vec3> origin_, x_axis_, y_axis_, normal_;
-  std::vector<double> area_;
+  struct Axes {
+    Vec3 x, y;
+  };
+  const HalfedgeMesh* mesh_ = nullptr;
+  std::vector<Axes> axes_;  // F
 };
+
+template <class PerFace>
+FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, PerFace&& per_face) {
+  const Index nf = mesh.num_faces();
+  FaceFrames fr;
+  fr.mesh_ = &mesh;
+  fr.axes_.reserve(nf);
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    const FaceFrame g = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
+    fr.axes_.push_back({g.x_axis, g.y_axis});
+    per_face(f, g);
+  }
+  return fr;
+}
 
 }  // namespace gg

@@ -23,8 +23,9 @@ FaceTransport FaceTransport::build(const HalfedgeMesh& mesh, const FaceFrames& f
     const int i = int(h % 3), j = int(ht % 3);
     // The shared edge runs from f's corner i to corner i+1, i.e. from g's corner j+1
     // to corner j.
-    const Complex a_f = frames.corner(f, i), b_f = frames.corner(f, (i + 1) % 3);
-    const Complex a_g = frames.corner(g, (j + 1) % 3), b_g = frames.corner(g, j);
+    const FaceFrame ff = frames.frame(f), fg = frames.frame(g);
+    const Complex a_f = ff.corner[i], b_f = ff.corner[(i + 1) % 3];
+    const Complex a_g = fg.corner[(j + 1) % 3], b_g = fg.corner[j];
     // The rotation from the 3D edge vector (exact differences of the positions)
     // projected onto both frames, not from the corner differences: a short edge away
     // from corner 0 would inherit the rounding of the face's larger coordinates (needles

@@ -286,7 +286,7 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
     {
       // A start on a mesh vertex has no face to start in and no incoming direction for
       // the straightest continuation: refused rather than resolved arbitrarily.
-      const Complex* c = ws.frames().corners(start.face);
+      const auto c = ws.frames().corners(start.face);
       auto cross2 = [](Complex u, Complex w) { return std::imag(std::conj(u) * w); };
       const Complex p = start.position;
       const double area2 = cross2(c[1] - c[0], c[2] - c[0]);

@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "dynamics/locate.h"
@@ -93,6 +95,91 @@ void BM_WalkFaceModelSmallMesh(benchmark::State& state) {
 void BM_WalkGeodesicL0(benchmark::State& s) { run_walk(s, 0.0, {}); }
 void BM_WalkFaceModel(benchmark::State& s) { run_walk(s, 0.7, {}); }
 void BM_WalkFaceModelGravity(benchmark::State& s) { run_walk(s, 0.7, {0, 0, -1}); }
+
+// ---- out of cache: wandering paths and random starts (issue 16) ------------------------
+// The ellipsoid a=1, b=1.5, c=2 at level 8 (1.31M faces) against level 3 (1,280 faces,
+// the cached rate of the same walk in the same run), a disk wandering from one start;
+// and 1000 random starts of length 10 (unit speed, max_time 10) on the 1.31M-face unit
+// sphere, each from a random face, point and direction (fixed seed). Both at L = 0 and
+// with the face model (L = 0.3). The ratio big / cached is the locality figure.
+struct Ellipsoid {
+  HalfedgeMesh mesh;
+  FieldModel field;
+};
+Ellipsoid& ellipsoid(int level) {
+  static std::unique_ptr<Ellipsoid> e[9];
+  if (!e[level]) {
+    e[level] = std::make_unique<Ellipsoid>();
+    GenerateOptions o;
+    o.resolution = level;
+    e[level]->mesh = HalfedgeMesh::build(generate_mesh(*parse_surface("ellipsoid:a=1,b=1.5,c=2"), o));
+    e[level]->field = FieldModel::build(e[level]->mesh, FieldModelKind::face);
+  }
+  return *e[level];
+}
+
+void wander(benchmark::State& state, int level, double L) {
+  Ellipsoid& e = ellipsoid(level);
+  const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, L, 1.0}, {});
+  const WalkState start = start_state(S, Vec3{0.6, 0.7, 1.1}, Vec3{0.3, 0.9, -0.2});
+  WalkLimits lim;
+  lim.max_crossings = 2000000;
+  std::uint64_t total = 0, vertices = 0;
+  for (auto _ : state) {
+    const WalkResult r = walk(S, start, lim, WalkOptions{});
+    benchmark::DoNotOptimize(r.final.position);
+    total += r.crossings;
+    vertices += r.vertex_events;
+  }
+  state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
+  state.counters["vertex_passes"] = double(vertices) / double(state.iterations());
+}
+void BM_WanderCachedL0(benchmark::State& s) { wander(s, 3, 0.0); }
+void BM_WanderBigL0(benchmark::State& s) { wander(s, 8, 0.0); }
+void BM_WanderCachedFace(benchmark::State& s) { wander(s, 3, 0.3); }
+void BM_WanderBigFace(benchmark::State& s) { wander(s, 8, 0.3); }
+
+void random_starts(benchmark::State& state, double L) {
+  World& w = world();
+  const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, {});
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<WalkState> starts(1000);
+  for (WalkState& st : starts) {
+    st.face = Index(std::min<double>(u(rng) * w.mesh.num_faces(), w.mesh.num_faces() - 1));
+    const WalkFace F = S.face(st.face);
+    double b1 = u(rng), b2 = u(rng);
+    if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+    st.position = F.corner[0] + b1 * (F.corner[1] - F.corner[0]) + b2 * (F.corner[2] - F.corner[0]);
+    st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
+  }
+  WalkLimits lim;
+  lim.max_time = 10.0;
+  std::uint64_t total = 0;
+  for (auto _ : state) {
+    for (const WalkState& st : starts) {
+      const WalkResult r = walk(S, st, lim, WalkOptions{});
+      benchmark::DoNotOptimize(r.final.position);
+      total += r.crossings;
+    }
+  }
+  state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
+}
+void BM_RandomStartsL0(benchmark::State& s) { random_starts(s, 0.0); }
+void BM_RandomStartsFace(benchmark::State& s) { random_starts(s, 0.3); }
+
+// Set-up: the face model and the walk surface of the 1.31M-face ellipsoid, one core.
+void BM_SetUpFieldModel(benchmark::State& state) {
+  Ellipsoid& e = ellipsoid(8);
+  for (auto _ : state) benchmark::DoNotOptimize(FieldModel::build(e.mesh, FieldModelKind::face).total_flux());
+}
+void BM_SetUpWalkSurface(benchmark::State& state) {
+  Ellipsoid& e = ellipsoid(8);
+  for (auto _ : state) {
+    const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, 0.3, 1.0}, {});
+    benchmark::DoNotOptimize(&S);
+  }
+}
 
 // ---- the naive baseline ---------------------------------------------------------------
 
@@ -205,6 +292,14 @@ BENCHMARK(BM_WalkGeodesicL0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WalkFaceModel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WalkFaceModelGravity)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WalkFaceModelSmallMesh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WanderCachedL0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WanderBigL0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WanderCachedFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WanderBigFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RandomStartsL0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RandomStartsFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SetUpFieldModel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SetUpWalkSurface)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NaiveRk4Baseline)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

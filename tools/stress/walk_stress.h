@@ -186,7 +186,7 @@ inline StartSpec random_start(const Scene& sc, std::size_t model, std::mt19937_6
   s.velocity = std::polar(speed, 2 * kPi * u(rng));
   const bool plain = aimed && u(rng) < 0.5;
   if (aimed) {
-    const Complex* c = sc.frames.corners(s.face);
+    const auto c = sc.frames.corners(s.face);
     const Complex p = s.bary[0] * c[0] + s.bary[1] * c[1] + s.bary[2] * c[2];
     const Complex to = c[target % 3] - p;
     if (std::abs(to) > 0) s.velocity = speed * to / std::abs(to);
