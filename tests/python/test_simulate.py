@@ -193,3 +193,37 @@ def test_bunny_ten_thousand_disks():
     r = gg.simulate_many(m, P, V, 1.0, 1.0, time=0.5)
     assert r["final_position"].shape == (10000, 3) and r["crossings"].shape == (10000,)
     assert np.isfinite(r["final_position"]).all()
+
+
+def test_the_gil_is_released_during_a_walk():
+    """Python code runs while a walk is inside the library (not a timing test: it counts
+    the main thread's turns between the worker's entry into the call and its return; with
+    the GIL held there would be none or one or two)."""
+    import threading
+    import time
+
+    import re
+
+    def turns_during(call):
+        started, done = threading.Event(), threading.Event()
+
+        def work():
+            started.set()
+            call()
+            done.set()
+
+        t = threading.Thread(target=work)
+        t.start()
+        started.wait()
+        turns = 0
+        while not done.is_set():
+            turns += 1
+            time.sleep(0.001)
+        t.join()
+        return turns
+
+    m = gg.generate("sphere:R=1", 5)
+    assert turns_during(lambda: gg.simulate(m, [1, 0, 0], [0, 1, 0], 1.0, 1.0, crossings=400000, path=False)) >= 20
+    # The method's control: a C call that keeps the GIL (the re engine backtracking for
+    # ~0.2 s) lets the main thread in at most a couple of times.
+    assert turns_during(lambda: re.fullmatch(r"(a+)+b", "a" * 22)) <= 3
