@@ -37,8 +37,12 @@ find_package(assimp 5.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+# Many disks at once (dynamics/simulate_many.cpp): Debian's libtbb-dev (oneTBB).
+find_package(TBB REQUIRED)
 
 add_subdirectory(src)
+# cmake --install: headers, the library, the program and the package config (docs/library.md).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/install.cmake)
 
 if(GG_BUILD_TESTS)
   enable_testing()

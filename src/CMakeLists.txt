@@ -34,8 +34,26 @@ target_compile_options(gyrogauss_lib PRIVATE -Wall -Wextra)
 # CGAL, assimp and Eigen are private: no public header of ours includes them (CGAL only
 # in a few .cpp files; see README "Layout").
 target_link_libraries(gyrogauss_lib
-  PRIVATE assimp::assimp Eigen3::Eigen $<LINK_ONLY:CGAL::CGAL>
+  PRIVATE assimp::assimp Eigen3::Eigen $<LINK_ONLY:CGAL::CGAL> TBB::tbb
   PUBLIC nlohmann_json::nlohmann_json)
+
+# The installed library (cmake/install.cmake, docs/library.md): a shared library made of
+# the same objects (no second compile; they are position-independent), so that a program
+# built against the package needs none of our dependencies' CMake configs or headers:
+# assimp, CGAL's gmp/mpfr and TBB stay private, behind libgyrogauss.so. The tests, the
+# CLI and the Python module keep linking the static gyrogauss_lib.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/gyrogauss_shared.cpp
+     CONTENT "// libgyrogauss.so: its objects are gyrogauss_lib's (src/CMakeLists.txt).\n")
+add_library(gyrogauss_shared SHARED ${CMAKE_CURRENT_BINARY_DIR}/gyrogauss_shared.cpp)
+target_link_libraries(gyrogauss_shared PRIVATE $<LINK_LIBRARY:WHOLE_ARCHIVE,gyrogauss_lib>)
+set_target_properties(gyrogauss_shared PROPERTIES
+  OUTPUT_NAME gyrogauss EXPORT_NAME gyrogauss
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_compile_features(gyrogauss_shared INTERFACE cxx_std_20)
+target_include_directories(gyrogauss_shared INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/gyrogauss>)
+add_library(gyrogauss::gyrogauss ALIAS gyrogauss_shared)
 
 file(GLOB GG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(gyrogauss ${GG_CLI_SOURCES})
