@@ -248,6 +248,39 @@ TEST(ViewPage, ArraysDecodeToTheMeshTheColoursAndThePath) {
   }
 }
 
+// A mesh oriented inward (as some scans are): the page lifts to the outside all the same
+// (normals sent flipped, psi with them), and the marked radius is the same vector.
+TEST(ViewPage, InwardMeshesSendOutwardNormalsAndTheSameRadius) {
+  if (!three_built_in()) GTEST_SKIP() << "built without three.js (run tools/setup.sh and rebuild)";
+  const auto dir = test::scratch_dir("view_page_inward");
+  const auto out_path = std::filesystem::path(GG_BUNDLED_MESHES_DIR) / "sphere-irregular.obj";
+  const std::vector<PathSample> path = simulated(out_path, dir / "p.csv",
+      {"--position", "1,0,0.3", "--velocity", "0,1,0.4", "--mass", "1", "--spin-momentum", "3", "--time", "4"});
+  LoadedMesh outward = load_mesh(out_path);
+  TriangleSoup soup = outward.mesh.soup();
+  for (Triangle& t : soup.triangles) std::swap(t[1], t[2]);
+  write_mesh(dir / "inward.obj", soup);
+  const LoadedMesh inward = load_mesh(dir / "inward.obj");
+  const FaceFrames fo = FaceFrames::build(outward.mesh), fi = FaceFrames::build(inward.mesh);
+  // The same path on the inward mesh: the same faces and points, psi measured in its frames.
+  std::vector<PathSample> path_in = path;
+  for (PathSample& s : path_in) {
+    const Vec3 u = std::cos(s.psi) * fo.x_axis(s.face) + std::sin(s.psi) * fo.y_axis(s.face);
+    s.psi = std::atan2(dot(u, fi.y_axis(s.face)), dot(u, fi.x_axis(s.face)));
+  }
+  const std::string html = view::view_page_html(inward.mesh, {{"p", path_in}}, {});
+  EXPECT_NE(html.find("\"inward\":true"), std::string::npos);
+  const auto N = page_array<float>(html, "gg-path0-n"), E = page_array<float>(html, "gg-path0-e"),
+             A = page_array<float>(html, "gg-path0-a");
+  ASSERT_EQ(A.size(), path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Vec3 n{N[3 * i], N[3 * i + 1], N[3 * i + 2]}, e{E[3 * i], E[3 * i + 1], E[3 * i + 2]};
+    EXPECT_LT(norm(n - fo.normal(path[i].face)), 1e-6);  // outward
+    const Vec3 u = std::cos(A[i]) * e + std::sin(A[i]) * cross(n, e);
+    EXPECT_LT(norm(u - (std::cos(path[i].psi) * fo.x_axis(path[i].face) + std::sin(path[i].psi) * fo.y_axis(path[i].face))), 1e-5);
+  }
+}
+
 TEST(ViewPage, LongPathsAreThinnedKeepingBothEnds) {
   if (!three_built_in()) GTEST_SKIP() << "built without three.js (run tools/setup.sh and rebuild)";
   const auto dir = test::scratch_dir("view_page_thin");

@@ -95,6 +95,7 @@ int run_top(const TopArgs& a) {
     const view::TopMeshPath p = view::top_mesh_path(o, r);
     view::ViewOptions vo;
     vo.title = "Lagrange's top as the disk on an icosphere of level " + std::to_string(a.resolution);
+    vo.disk_radius = 0.012;  // the nutation loops are a few hundredths of R
     view::write_view_page(a.html, p.mesh.mesh, {{"the top's disk (" + a.geometry + " walk)", p.samples}}, vo);
   }
 

@@ -420,7 +420,7 @@ std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>
                          {"center", {centre.x, centre.y, centre.z}},
                          {"diagonal", diagonal},
                          {"radius", std::max(radius, 1e-300)},
-                         {"disk_radius", 0.03 * diagonal},
+                         {"disk_radius", o.disk_radius * diagonal},
                          {"path_half_width", 0.0035 * diagonal},
                          {"view", {1.0, -1.3, 0.9}},
                          {"up", {0.0, 0.0, 1.0}},
@@ -456,6 +456,16 @@ std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>
   }
 
   const FaceFrames frames = paths.empty() ? FaceFrames{} : FaceFrames::build(mesh);
+  // The side the ribbons and the disk are lifted to: the outside. A mesh oriented inward
+  // (negative signed volume, as some scans are) sends -n_f, and -psi with it: the marked
+  // radius cos psi e + sin psi (n x e) is the same vector.
+  double volume6 = 0;
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = mesh.triangle(f);
+    volume6 += dot(mesh.position(t[0]) - centre, cross(mesh.position(t[1]) - centre, mesh.position(t[2]) - centre));
+  }
+  const double side = volume6 < 0 ? -1.0 : 1.0;
+  meta["inward"] = volume6 < 0;
   std::string data;
   nlohmann::json jpaths = nlohmann::json::array();
   for (std::size_t k = 0; k < paths.size(); ++k) {
@@ -471,7 +481,7 @@ std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>
     double rate = 0;  // psi's rate seen in the last interval inside one face
     for (std::size_t q = 0; q < n; ++q) {
       const PathSample& s = all[keep[q]];
-      const Vec3 p = s.position - centre, nn = frames.normal(s.face), e = frames.x_axis(s.face);
+      const Vec3 p = s.position - centre, nn = side * frames.normal(s.face), e = frames.x_axis(s.face);
       for (int c = 0; c < 3; ++c) {
         P[3 * q + c] = float(c == 0 ? p.x : c == 1 ? p.y : p.z);
         N[3 * q + c] = float(c == 0 ? nn.x : c == 1 ? nn.y : nn.z);
@@ -479,7 +489,7 @@ std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>
       }
       T[q] = s.t;
       const double base = kTwoPi * std::floor(s.psi / kTwoPi);
-      A[q] = float(s.psi - base);
+      A[q] = float(side * (s.psi - base));
       double next = s.psi;
       if (q + 1 < n) {
         const PathSample& s2 = all[keep[q + 1]];
@@ -496,7 +506,7 @@ std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>
           next += kTwoPi * std::round((expected - next) / kTwoPi);
         }
       }
-      B[q] = float(next - base);
+      B[q] = float(side * (next - base));
     }
     const std::string id = "gg-path" + std::to_string(k);
     append_data(data, id + "-p", P.data(), P.size() * 4);

@@ -32,6 +32,7 @@ struct ViewOptions {
   // A path longer than this is thinned to every k-th sample (first and last kept) for the
   // page only: the ribbon and the disk need no more.
   std::size_t max_path_samples = 200000;
+  double disk_radius = 0.03;  // the disk's radius on the page, in bounding-box diagonals
 };
 
 // Throws InputError when three.js was not embedded at build time (run tools/setup.sh and
