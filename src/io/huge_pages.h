@@ -12,6 +12,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace gg {
 
@@ -33,6 +36,22 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
   if (n <= v.capacity()) return;
   v.reserve(n);
   advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+// Keeps freed large blocks in the process's heap for the next allocation instead of
+// giving them back to the kernel. A load allocates and frees its temporaries one after
+// the other (file bytes, weld table, edge table, union-finds, the mesh's arrays), each
+// 2-30 MB: by default glibc maps each with mmap and unmaps it on free, and the kernel
+// zeroes every fresh page again (clear_page was 18% of `info` on a 1.31M-face PLY).
+// With this, `info` takes 12-20% less CPU time for about 5 MB more peak resident
+// (tools/bench/import_vs_assimp.sh). Process-wide: called by the command line (not by
+// the library, whose users may want their allocator left alone). glibc only; elsewhere
+// nothing.
+inline void keep_freed_memory_for_reuse() {
+#if defined(__GLIBC__)
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum: blocks below 32 MB from the heap
+  ::mallopt(M_TRIM_THRESHOLD, 1 << 30);   // never shrink the heap below the top 1 GB
+#endif
 }
 
 }  // namespace gg
