@@ -21,9 +21,10 @@ Complex closest_on_segment(Complex a, Complex b, Complex q) {
 }  // namespace
 
 MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p) {
-  const auto c = frames.corners(f);
+  const FaceFrame fr = frames.frame(f);  // corners and normal, computed once
+  const Complex* c = fr.corner;
   const Complex q = frames.to_2d(f, p);
-  const double height = dot(p - frames.origin(f), frames.normal(f));
+  const double height = dot(p - frames.origin(f), fr.normal);
   // Inside test: left of all three counter-clockwise edges.
   bool inside = true;
   for (int i = 0; i < 3; ++i) {

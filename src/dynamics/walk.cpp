@@ -142,15 +142,14 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   s.gravity_ = gravity;
   s.has_gravity_ = norm2(gravity) > 0;
   const Index nf = mesh.num_faces();
-  s.slot_of_face_ = morton_slots(mesh);
-  const auto& slot = s.slot_of_face_;
+  const std::vector<Index> slot = morton_slots(mesh);
   s.packed_.reserve(nf);
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
   if (any_gravity) s.acceleration_.resize(nf);
   // Pass 1, with the frames: the face's own geometry (corners, edges, omega, gravity).
-  s.frames_ = FaceFrames::build(mesh, [&](Index f, const FaceFrame& fr) {
+  s.frames_ = FaceFrames::build(mesh, slot, [&](Index f, const FaceFrame& fr) {
     PackedWalkFace& w = s.packed_[slot[f]];
     w.face = f;
     const Complex* corner = fr.corner;
@@ -211,7 +210,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
 }
 
 WalkFace WalkSurface::face(Index f) const {
-  const FaceView F = view(*this, slot_of_face_[f]);
+  const FaceView F = view(*this, slot_of_face(f));
   WalkFace w;
   for (int i = 0; i < 3; ++i) {
     w.corner[i] = F.corner(i);
@@ -227,7 +226,7 @@ WalkFace WalkSurface::face(Index f) const {
 }
 
 WalkCrossing WalkSurface::crossing(Index h) const {
-  const PackedWalkFace& p = packed_[slot_of_face_[h / 3]];
+  const PackedWalkFace& p = packed_[slot_of_face(h / 3)];
   const int i = int(h % 3);
   const Index t = p.twin[i];
   return {Complex(p.rot[i][0], p.rot[i][1]), p.angle[i],
@@ -235,7 +234,7 @@ WalkCrossing WalkSurface::crossing(Index h) const {
 }
 
 double WalkSurface::corner_angle(Index h) const {
-  return packed_corner_angle(view(*this, slot_of_face_[h / 3]), int(h % 3));
+  return packed_corner_angle(view(*this, slot_of_face(h / 3)), int(h % 3));
 }
 
 namespace {
@@ -263,13 +262,16 @@ double angle_sum_at(const WalkSurface& S, Index v) {
 double WalkSurface::vertex_angle_sum(Index v) const { return angle_sum_at(*this, v); }
 
 std::size_t WalkSurface::memory_bytes() const {
-  return packed_.capacity() * sizeof(PackedWalkFace) + slot_of_face_.capacity() * sizeof(Index) +
-         acceleration_.capacity() * sizeof(Complex);
+  return packed_.capacity() * sizeof(PackedWalkFace) + acceleration_.capacity() * sizeof(Complex);
 }
 
 double WalkSurface::energy(const WalkState& st) const {
   const Vec3 v = velocity_3d(st);
-  return 0.5 * disk_.mass * norm2(v) - disk_.mass * dot(gravity_, position_3d(st));
+  const double kinetic = 0.5 * disk_.mass * norm2(v);
+  // Without gravity m g.x is a signed zero and kinetic - (+-0) is kinetic: the position
+  // (two more memory reads per sample) is not needed for the same bits.
+  if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
+  return kinetic - disk_.mass * dot(gravity_, position_3d(st));
 }
 
 namespace {
@@ -759,6 +761,10 @@ inline void prefetch_neighbours(const WalkSurface& S, Index w) {
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
     __builtin_prefetch(q + 128);
+    // The frame axes of the same slot (48 bytes; what a sample's energy and 3D state read).
+    const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
+    __builtin_prefetch(a);
+    __builtin_prefetch(a + 47);
   }
 }
 

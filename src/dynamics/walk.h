@@ -212,12 +212,13 @@ class WalkSurface {
   double vertex_angle_sum(Index v) const;
 
   // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
+  // The frames' axes are stored in the walk's locality order too (FaceFrames::slot).
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
 
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
-  Index slot_of_face(Index f) const { return slot_of_face_[f]; }
+  Index slot_of_face(Index f) const { return frames_.slot(f); }
   Index face_of_slot(Index w) const { return packed_[w].face; }
   // Bytes held by the walk's own arrays (not the mesh, field or frames).
   std::size_t memory_bytes() const;
@@ -234,7 +235,6 @@ class WalkSurface {
   Vec3 gravity_;
   bool has_gravity_ = false;
   std::vector<PackedWalkFace, DefaultInitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
-  std::vector<Index> slot_of_face_;         // F: mesh face -> slot
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
 };
 

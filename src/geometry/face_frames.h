@@ -9,6 +9,7 @@
 #include <complex>
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/vec.h"
@@ -44,6 +45,10 @@ class FaceFrames {
   // The same, handing each face's full frame to per_face(f, frame) as it is computed.
   template <class PerFace>
   static FaceFrames build(const HalfedgeMesh& mesh, PerFace&& per_face);
+  // The same with the axes stored in the order slot (slot[f]: where face f's axes go, a
+  // permutation of the faces; the walk's locality order), read back through it.
+  template <class PerFace>
+  static FaceFrames build(const HalfedgeMesh& mesh, std::vector<Index> slot, PerFace&& per_face);
 
   Index num_faces() const { return Index(axes_.size()); }
 
@@ -57,8 +62,8 @@ class FaceFrames {
   }
 
   const Vec3& origin(Index f) const { return mesh_->position(mesh_->triangle(f)[0]); }
-  const Vec3& x_axis(Index f) const { return axes_[f].x; }
-  const Vec3& y_axis(Index f) const { return axes_[f].y; }
+  const Vec3& x_axis(Index f) const { return axes_[at(f)].x; }
+  const Vec3& y_axis(Index f) const { return axes_[at(f)].y; }
   Vec3 normal(Index f) const { return frame(f).normal; }
   double area(Index f) const { return frame(f).area; }
   // Everything about face f, recomputed.
@@ -69,20 +74,52 @@ class FaceFrames {
 
   // Frame coordinates -> 3D point / vector, and back (orthogonal projection onto the
   // face's plane for a 3D point or vector not in it).
-  Vec3 to_3d(Index f, Complex p) const { return origin(f) + p.real() * axes_[f].x + p.imag() * axes_[f].y; }
-  Vec3 vector_to_3d(Index f, Complex w) const { return w.real() * axes_[f].x + w.imag() * axes_[f].y; }
+  Vec3 to_3d(Index f, Complex p) const {
+    const Axes& a = axes_[at(f)];
+    return origin(f) + p.real() * a.x + p.imag() * a.y;
+  }
+  Vec3 vector_to_3d(Index f, Complex w) const {
+    const Axes& a = axes_[at(f)];
+    return w.real() * a.x + w.imag() * a.y;
+  }
   Complex to_2d(Index f, const Vec3& p) const { return vector_to_2d(f, p - origin(f)); }
-  Complex vector_to_2d(Index f, const Vec3& w) const { return {dot(w, axes_[f].x), dot(w, axes_[f].y)}; }
+  Complex vector_to_2d(Index f, const Vec3& w) const {
+    const Axes& a = axes_[at(f)];
+    return {dot(w, a.x), dot(w, a.y)};
+  }
 
-  std::size_t memory_bytes() const { return axes_.capacity() * sizeof(Axes); }
+  // The storage order (identity unless built with one): slot(f), and the axes of a slot.
+  Index slot(Index f) const { return at(f); }
+  const Vec3* axes_of_slot(Index w) const { return &axes_[w].x; }
+  std::size_t memory_bytes() const { return axes_.capacity() * sizeof(Axes) + slot_.capacity() * sizeof(Index); }
 
  private:
   struct Axes {
     Vec3 x, y;
   };
+  Index at(Index f) const { return slot_.empty() ? f : slot_[f]; }
   const HalfedgeMesh* mesh_ = nullptr;
-  std::vector<Axes> axes_;  // F
+  std::vector<Axes> axes_;   // F, in slot order
+  std::vector<Index> slot_;  // F, or empty (identity)
 };
+
+template <class PerFace>
+FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, std::vector<Index> slot, PerFace&& per_face) {
+  const Index nf = mesh.num_faces();
+  FaceFrames fr;
+  fr.mesh_ = &mesh;
+  fr.axes_.resize(nf);
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  for (Index f = 0; f < nf; ++f) {
+    const Triangle& t = tris[f];
+    const FaceFrame g = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
+    fr.axes_[slot[f]] = {g.x_axis, g.y_axis};
+    per_face(f, g);
+  }
+  fr.slot_ = std::move(slot);
+  return fr;
+}
 
 template <class PerFace>
 FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, PerFace&& per_face) {
