@@ -1,5 +1,6 @@
 #include "mesh/halfedge_mesh.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -47,13 +48,21 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   if (et.corner_edge.size() != std::size_t(nf) * 3)
     throw std::invalid_argument("HalfedgeMesh::build: edge table of another soup");
 
+  // Edge e's ends, smaller first: ends[e], which is what its first corner joins. Taken
+  // from the corner so that a consumed table's `ends` can be freed at once.
+  auto end_names = [&](Index e) {
+    const Index c = et.corners[et.offsets[e]];
+    const Index a = corner_tail(soup, c), b = corner_head(soup, c);
+    return edge_name(std::min(a, b), std::max(a, b));
+  };
   HalfedgeMesh m;
   const Index ne = et.num_edges();
+  if (owned != nullptr) std::vector<std::array<Index, 2>>().swap(owned->ends);  // ne is taken: only messages used ends
   Index nb = 0;
   for (Index e = 0; e < ne; ++e) {
     const Index k = et.valence(e);
     if (k > 2) throw InputError("non-manifold edge (" + std::to_string(k) + " faces) at " +
-                                edge_name(et.ends[e][0], et.ends[e][1]));
+                                end_names(e));
     if (k == 1) ++nb;
   }
   const Index ni = 3 * nf;
@@ -88,7 +97,7 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
       if (corner_tail(soup, c[0]) == corner_tail(soup, c[1]))
         throw InputError("inconsistent orientation: faces " + std::to_string(c[0] / 3) + " and " +
                          std::to_string(c[1] / 3) + " traverse " +
-                         edge_name(et.ends[e][0], et.ends[e][1]) + " in the same direction");
+                         end_names(e) + " in the same direction");
       m.twin_[c[0]] = c[1];
       m.twin_[c[1]] = c[0];
     } else {
@@ -104,10 +113,9 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
       slot = b;
     }
   }
-  if (owned != nullptr) {  // the table is done with: corners, offsets, ends
+  if (owned != nullptr) {  // the table is done with: corners, offsets
     std::vector<Index>().swap(owned->corners);
     std::vector<Index>().swap(owned->offsets);
-    std::vector<std::array<Index, 2>>().swap(owned->ends);
   }
   // Boundary loops: the boundary halfedge b = (u -> w) continues with the boundary
   // halfedge leaving w.

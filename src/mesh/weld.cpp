@@ -297,13 +297,17 @@ WeldResult weld_float32_triangles(const char* first, std::size_t faces, std::siz
   reserve_huge(positions, base + n / 6 + n / 64 + 64);
   reserve_huge(triangles, triangles.size() + faces);
   // The table holds the folded key beside the new index, so a probe compares in the
-  // slot it lands on (one cache miss, not two). It grows by doubling at load 1/2 and
+  // slot it lands on (one cache miss, not two). It grows by doubling at load 3/4 and
   // is rehashed from itself.
   struct Entry {
     std::uint32_t x, y, z;
     Index index;  // kInvalidIndex: empty
   };
-  std::size_t size = table_size_for(std::min<std::size_t>(n / 6 + 64, std::size_t(1) << 26));
+  // Sized for a closed mesh's n / 6 distinct corners at load <= 3/4 (linear probing
+  // stays short there, and most lookups end in `recent` first): 16 MB, not 32, for
+  // 1.31M faces, while the file's bytes are still resident beside it.
+  std::size_t size = 16;
+  while (4 * (n / 6 + 64) > 3 * size && size < (std::size_t(1) << 30)) size <<= 1;
   std::vector<Entry> table;
   reserve_huge(table, size);
   table.assign(size, Entry{0, 0, 0, kInvalidIndex});
@@ -341,7 +345,7 @@ WeldResult weld_float32_triangles(const char* first, std::size_t faces, std::siz
         index = Index(base + kept++);
         table[slot] = Entry{x, y, z, index};
         positions.push_back(Vec3{widen(bx), widen(by), widen(bz)});
-        if (2 * kept > size) {  // grow: re-insert from the old table
+        if (4 * kept > 3 * size) {  // grow at load 3/4: re-insert from the old table
           std::vector<Entry> old;
           old.swap(table);
           size *= 2;
