@@ -74,9 +74,25 @@ MeshPoint MeshLocator::closest_point(const FaceFrames& frames, const Vec3& p) co
     throw InputError("mesh locator: the face frames are not the locator's mesh's (" +
                      std::to_string(frames.num_faces()) + " faces, the locator has " +
                      std::to_string(bvh_.num_faces()) + ")");
-  const Index f = bvh_.closest_point(p).face;
-  // f and the faces around its corners, ranked as the scan ranks them (see locate.h).
+  const TriangleBvh::Hit hit = bvh_.closest_point(p);
+  const Index f = hit.face;
   MeshPoint best = closest_point_on_face(frames, f, p);
+  // No other face can tie f when f's closest point is clearly inside f: its distance to
+  // each edge line (barycentric times height) above 1e-6 (d + longest edge) plus the
+  // coordinates' rounding. A face g across an edge at distance delta from the point is
+  // farther by ~delta^2 / 2d, beyond rounding (eps d) once delta > d sqrt(2 eps) = 2e-8 d.
+  // That skips the re-rank (and its cache misses) for all but ~1e-5 of random starts.
+  {
+    const Triangle& t = mesh_->triangle(f);
+    const Vec3 &P0 = mesh_->position(t[0]), &P1 = mesh_->position(t[1]), &P2 = mesh_->position(t[2]);
+    const double l0 = norm(P1 - P0), l1 = norm(P2 - P1), l2 = norm(P0 - P2);
+    const double twice_area = norm(cross(P1 - P0, P2 - P0));
+    const double b0 = 1 - hit.b1 - hit.b2;
+    const double margin = std::min({b0 * twice_area / l1, hit.b1 * twice_area / l2, hit.b2 * twice_area / l0});
+    const double needed = 1e-6 * (hit.distance + std::max({l0, l1, l2})) + 1e-12 * (norm(p) + norm(P0));
+    if (margin > needed) return best;  // false for NaN (a degenerate face): re-rank
+  }
+  // f and the faces around its corners, ranked as the scan ranks them (see locate.h).
   const auto consider = [&](Index g) {
     if (g == best.face) return;
     const MeshPoint m = closest_point_on_face(frames, g, p);

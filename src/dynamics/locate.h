@@ -8,10 +8,12 @@
 // faces, with the scan's answer:
 //   - the BVH finds the closest face f by exact 3D distance (its own bit-exact
 //     brute-force equivalent, lowest index on ties);
-//   - then f and every face around f's three corners (the faces that can share f's
-//     closest point: in a manifold mesh a point of f's edges or corners lies only in
-//     those) are scored with the scan's own 2D formula, closest_point_on_face, the least
-//     distance and then the lowest index kept, exactly as the scan ranks them.
+//   - then, unless f's closest point is clearly inside f (farther from f's edges than a
+//     tie could reach: locate.cpp), f and every face around f's three corners (the faces
+//     that can share f's closest point: in a manifold mesh a point of f's edges or
+//     corners lies only in those) are scored with the scan's own 2D formula,
+//     closest_point_on_face, the least distance and then the lowest index kept, exactly
+//     as the scan ranks them.
 // So the face and the bits of the point are the scan's whenever the scan's winner is f or
 // touches f, i.e. always except when two faces that share no vertex are within rounding
 // (~1e-15 relative) of the same distance, a tie no exact query can decide (the two
