@@ -85,7 +85,9 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 const t_start = performance.now();
 const meta = JSON.parse(document.getElementById('gg-meta').textContent);
 function bytes(id) {
-  const s = atob(document.getElementById(id).textContent.trim());
+  const el = document.getElementById(id);
+  const s = atob(el.textContent.trim());
+  el.textContent = '';  // the base64 text is not needed again: free it
   const n = s.length, b = new Uint8Array(n);
   for (let i = 0; i < n; ++i) b[i] = s.charCodeAt(i);
   return b;
