@@ -8,7 +8,8 @@
 //   Walk/1e4_disks/T        1e4 random starts walked (500 crossings each, face field,
 //                           L = 4) on T = 1, 2 threads, with the counter
 //                           speedup_vs_1_thread (the T = 1 run of the same process). The
-//                           results of T = 2 are checked equal to T = 1 (abort if not).
+//                           results of T = 2 are checked equal to T = 1 (abort if not);
+//                           and cpu_vs_1_thread, the process CPU time over T = 1's.
 // Run: build/tools/bench/bench_simulate_many (targets of issue 14: Locate/1e5_starts
 // under 1 s; Walk 2 threads >= 1.8x one). The machine must have 2 idle cores for the
 // speedup to mean anything.
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -63,7 +65,7 @@ Starts starts(int n, std::uint64_t seed) {
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 double g_scan_seconds_per_start = 0;
-double g_walk_seconds_one_thread = 0;
+double g_walk_seconds_one_thread = 0, g_walk_cpu_one_thread = 0;
 std::vector<DiskResult> g_walk_one_thread;
 
 void scan_per_start(benchmark::State& state) {
@@ -114,6 +116,7 @@ void walk_many(benchmark::State& state) {
   double total = 0;
   int runs = 0;
   std::vector<DiskResult> r;
+  const std::clock_t c0 = std::clock();  // CPU time of the whole process (all threads)
   for (auto _ : state) {
     const double t0 = now();
     r = simulate_many(b.surface, b.locator, s.positions, s.velocities, lim, {}, {.threads = threads});
@@ -121,14 +124,21 @@ void walk_many(benchmark::State& state) {
     ++runs;
   }
   const double per_run = total / runs;
+  const double cpu_per_run = double(std::clock() - c0) / CLOCKS_PER_SEC / runs;
+  // Where the cores are shared with other work the wall-clock speedup says little; the
+  // process CPU time of T threads over one thread's says what the parallel run costs
+  // (1.0: no work added, so the speedup on T idle cores is T).
+  state.counters["process_cpu_seconds"] = cpu_per_run;
   std::uint64_t crossings = 0;
   for (const DiskResult& d : r) crossings += d.crossings;
   state.counters["crossings_per_second"] = double(crossings) / per_run;
   if (threads == 1) {
     g_walk_seconds_one_thread = per_run;
+    g_walk_cpu_one_thread = cpu_per_run;
     g_walk_one_thread = r;
   } else if (!g_walk_one_thread.empty()) {
     state.counters["speedup_vs_1_thread"] = g_walk_seconds_one_thread / per_run;
+    state.counters["cpu_vs_1_thread"] = cpu_per_run / g_walk_cpu_one_thread;
     for (std::size_t i = 0; i < r.size(); ++i)
       if (r[i].face != g_walk_one_thread[i].face || r[i].t != g_walk_one_thread[i].t ||
           r[i].psi != g_walk_one_thread[i].psi || r[i].crossings != g_walk_one_thread[i].crossings) {
