@@ -1,11 +1,15 @@
-// Load benchmark (issue 2): a 1.3M-face icosphere written as binary STL, OBJ and binary
-// PLY; for each, gyrogauss's whole load (import + weld + validate + connectivity) beside
-// assimp's plain read of the same file (ReadFile with no post-processing), in the same
-// run, and the ratio. Phases are timed apart to show where the time goes.
+// Load benchmark (issues 2 and 16): a 1.3M-face icosphere written as binary STL, OBJ and
+// binary PLY; for each, gyrogauss's whole load (import + weld + validate + connectivity)
+// beside assimp's read of the same file (ReadFile with no post-processing, and with
+// Triangulate | ValidateDataStructure as issue 16 measures), in the same run, and the
+// ratios. Phases are timed apart to show where the time goes (phase_import_welding: the
+// import the load uses, a binary STL welded while read; phase_import + phase_weld: the
+// unwelded import and the weld of its soup). Whole processes: import_vs_assimp.sh.
 //   bench_load [--level N] [google-benchmark flags]
 #include <benchmark/benchmark.h>
 
 #include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <cstdio>
 #include <cstring>
@@ -73,6 +77,16 @@ void BM_AssimpPlainRead(benchmark::State& state, std::string fmt) {
   }
 }
 
+void BM_AssimpValidatedRead(benchmark::State& state, std::string fmt) {
+  const fs::path p = files().at(fmt);
+  for (auto _ : state) {
+    Assimp::Importer imp;
+    const aiScene* scene = imp.ReadFile(p.string(), aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+    if (!scene) state.SkipWithError("assimp could not read the file");
+    benchmark::DoNotOptimize(scene);
+  }
+}
+
 void BM_GyrogaussLoad(benchmark::State& state, std::string fmt) {
   const fs::path p = files().at(fmt);
   for (auto _ : state) {
@@ -82,6 +96,13 @@ void BM_GyrogaussLoad(benchmark::State& state, std::string fmt) {
 }
 
 // The phases of the load, each on its own.
+void BM_PhaseImportWelding(benchmark::State& state, std::string fmt) {
+  const fs::path p = files().at(fmt);
+  for (auto _ : state) {
+    std::size_t read = 0;
+    benchmark::DoNotOptimize(gg::import_mesh_welding(p, read).soup.positions.size());
+  }
+}
 void BM_PhaseImport(benchmark::State& state, std::string fmt) {
   const fs::path p = files().at(fmt);
   for (auto _ : state) benchmark::DoNotOptimize(gg::import_mesh(p).soup.triangles.size());
@@ -138,7 +159,11 @@ int main(int argc, char** argv) {
   for (const char* fmt : {"stl", "obj", "ply"}) {
     benchmark::RegisterBenchmark((std::string("assimp_plain_read/") + fmt).c_str(), BM_AssimpPlainRead, fmt)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("assimp_validated_read/") + fmt).c_str(), BM_AssimpValidatedRead, fmt)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark((std::string("gyrogauss_load/") + fmt).c_str(), BM_GyrogaussLoad, fmt)
+        ->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark((std::string("phase_import_welding/") + fmt).c_str(), BM_PhaseImportWelding, fmt)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
     benchmark::RegisterBenchmark((std::string("phase_import/") + fmt).c_str(), BM_PhaseImport, fmt)
         ->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -152,13 +177,15 @@ int main(int argc, char** argv) {
   files();
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\nratio of gyrogauss load (import+weld+validate+connectivity) to assimp plain read:\n");
-  for (const char* fmt : {"stl", "obj", "ply"}) {
-    const auto a = reporter.seconds.find(std::string("assimp_plain_read/") + fmt);
-    const auto g = reporter.seconds.find(std::string("gyrogauss_load/") + fmt);
-    if (a != reporter.seconds.end() && g != reporter.seconds.end())
-      std::printf("  %-4s assimp %8.1f ms   gyrogauss %8.1f ms   ratio %.2f\n", fmt, 1e3 * a->second,
-                  1e3 * g->second, g->second / a->second);
+  for (const char* baseline : {"assimp_plain_read", "assimp_validated_read"}) {
+    std::printf("\nratio of gyrogauss load (import+weld+validate+connectivity) to %s:\n", baseline);
+    for (const char* fmt : {"stl", "obj", "ply"}) {
+      const auto a = reporter.seconds.find(std::string(baseline) + "/" + fmt);
+      const auto g = reporter.seconds.find(std::string("gyrogauss_load/") + fmt);
+      if (a != reporter.seconds.end() && g != reporter.seconds.end())
+        std::printf("  %-4s assimp %8.1f ms   gyrogauss %8.1f ms   ratio %.2f\n", fmt, 1e3 * a->second,
+                    1e3 * g->second, g->second / a->second);
+    }
   }
   fs::remove_all(g_dir);
   return 0;

@@ -3,8 +3,10 @@
 # validate, connectivity, the topology report) against tools/bench/assimp_read (assimp's
 # ReadFile with Triangulate | ValidateDataStructure, nothing else) on the same 1.31M-face
 # sphere (generate sphere:R=1 --resolution 8) as binary STL, binary PLY and OBJ.
-# Each program runs RUNS times per format, alternating; the median wall time, the ratio
-# of the medians and gyrogauss's peak resident memory are printed.
+# Each program runs RUNS times per format, alternating; printed: the median wall time,
+# the median and the least CPU time (user + system: on a shared machine the steadier
+# figures, the least being the run least disturbed), each with the ratio, and the peak
+# resident memory of both.
 # usage: tools/bench/import_vs_assimp.sh [BUILD_DIR] [RUNS] [LEVEL]
 #   (needs /usr/bin/time, Debian package time; BUILD_DIR defaults to build)
 set -euo pipefail
@@ -63,10 +65,11 @@ measure() {
   awk -v u="$u" -v s="$s" 'BEGIN { print u + s }' >>"$prefix.cpu"
   echo "$kb" >>"$prefix.peak"
 }
+minimum() { sort -g | head -1; }
 median() { sort -g | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }
 echo "medians of $runs runs each, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "%-5s | %9s %9s %6s | %9s %9s %6s | %9s %9s\n" format "assimp" "gg info" ratio "assimp" "gg info" ratio "assimp" "gg info"
-printf "%-5s | %9s %9s %6s | %9s %9s %6s | %9s %9s\n" "" "wall s" "wall s" "" "cpu s" "cpu s" "" "peak MB" "peak MB"
+printf "%-5s | %9s %9s %6s | %9s %9s %6s | %9s %9s %6s | %9s %9s\n" format "assimp" "gg info" ratio "assimp" "gg info" ratio "assimp" "gg info" ratio "assimp" "gg info"
+printf "%-5s | %9s %9s %6s | %9s %9s %6s | %9s %9s %6s | %9s %9s\n" "" "wall s" "wall s" "" "cpu s" "cpu s" "" "min cpu" "min cpu" "" "peak MB" "peak MB"
 for ext in stl ply obj; do
   rm -f "$tmp"/a.* "$tmp"/g.*
   for ((i = 0; i < runs; ++i)); do
@@ -75,6 +78,7 @@ for ext in stl ply obj; do
   done
   awk -v f="$ext" -v aw="$(median <"$tmp/a.wall")" -v gw="$(median <"$tmp/g.wall")" \
     -v ac="$(median <"$tmp/a.cpu")" -v gc="$(median <"$tmp/g.cpu")" \
+    -v an="$(minimum <"$tmp/a.cpu")" -v gn="$(minimum <"$tmp/g.cpu")" \
     -v am="$(median <"$tmp/a.peak")" -v gm="$(median <"$tmp/g.peak")" \
-    'BEGIN { printf "%-5s | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %9.0f %9.0f\n", f, aw, gw, gw / aw, ac, gc, gc / ac, am / 1024, gm / 1024 }'
+    'BEGIN { printf "%-5s | %9.3f %9.3f %6.2f | %9.3f %9.3f %6.2f | %9.2f %9.2f %6.2f | %9.0f %9.0f\n", f, aw, gw, gw / aw, ac, gc, gc / ac, an, gn, gn / an, am / 1024, gm / 1024 }'
 done
