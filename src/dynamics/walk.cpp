@@ -347,7 +347,9 @@ inline double half_angle(double n, double d) {
   // ordered by the sign of the cross product, so no division and no atan2 per root.
   double best_num = 0, best_den = 0;
   int best = -1;
-  for (int i = 0; i < 3; ++i) {
+  // One edge; called with constant i (unrolled, so that the packed record's corner and
+  // direction selects fold away).
+  auto edge = [&](const int i) __attribute__((always_inline)) {
     const Complex dir = F.edge_dir(i);
     const double zr = dir.real() * v0.real() + dir.imag() * v0.imag();  // conj(dir) v0
     const double zi = dir.real() * v0.imag() - dir.imag() * v0.real();
@@ -377,30 +379,33 @@ inline double half_angle(double n, double d) {
       //    the disk bounced between the two at t = 0 (tests/test_walk_stress.cpp, arcs
       //    tilted by half the band along short edges of mixed_closed and mixed_open).
       if (grazing(F, i, P, v0)) {
-        if (!(Q < 0)) continue;  // curves in (or P = Q = 0: v = 0, refused at the start)
+        if (!(Q < 0)) return;  // curves in (or P = Q = 0: v = 0, refused at the start)
         if (P < 0 && !at_vertex) offer(0.0, 1.0);
         else offer(std::abs(P), -Q);
-        continue;
+        return;
       }
       if (P < 0 && !at_vertex) {
         offer(0.0, 1.0);  // heading out: phi = 0, nothing is earlier
-        continue;
+        return;
       }
       // Heading in, or after a vertex (the zero root is never an exit there): the other.
       if (P > 0) offer(P, -Q);
       else offer(-P, Q);
-      continue;
+      return;
     }
     const double A = C + 2.0 * Q;
     const double disc = P * P - A * C;
-    if (disc < 0) continue;  // the circle misses the edge's line
+    if (disc < 0) return;  // the circle misses the edge's line
     const double q = -(P + std::copysign(std::sqrt(disc), P));
     // s = q/A and s = C/q, as half-angle vectors (sign(num) den, |num|); C > 0, so
     // neither is at phi = 0. q = 0 only if P = A = 0: then s = C/q is phi = pi, and q/A
     // is no root.
     if (q != 0) offer(std::abs(q), q > 0 ? A : -A);
     offer(C, q);
-  }
+  };
+  edge(0);
+  edge(1);
+  edge(2);
   FaceExit x;
   if (best < 0) return x;  // a full circle inside the face
   x.edge = best;
@@ -751,7 +756,7 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // start loading the three neighbours' records (three lines each) while the exit is being
 // computed. (A second ring, prefetched from a stored list of each face's 2-ring, measured
 // no faster on the 1.31M-face wander and cost 24 bytes per face: not kept.)
-inline void prefetch_neighbours(const WalkSurface& S, Index w) {
+inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
   const PackedWalkFace* base = S.packed();
   const PackedWalkFace& p = base[w];
   for (int i = 0; i < 3; ++i) {
@@ -761,6 +766,7 @@ inline void prefetch_neighbours(const WalkSurface& S, Index w) {
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
     __builtin_prefetch(q + 128);
+    if (!with_axes) continue;
     // The frame axes of the same slot (48 bytes; what a sample's energy and 3D state read).
     const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
     __builtin_prefetch(a);
@@ -870,7 +876,7 @@ WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& 
   emit(SampleKind::start, st);
   if (limits.max_crossings == 0) return finish(StopReason::crossing_limit);
   for (;;) {
-    prefetch_neighbours(S, st.face);
+    prefetch_neighbours(S, st.face, sink != nullptr);
     const double remaining = limits.max_time - st.t;
     const FaceExit x = find_exit(S, st, mask, remaining);
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
