@@ -39,12 +39,14 @@ struct DisjointSets {
     }
     return x;
   }
-  void unite(Index a, Index b) {
+  // True when a and b were in different sets.
+  bool unite(Index a, Index b) {
     a = find(a);
     b = find(b);
-    if (a == b) return;
+    if (a == b) return false;
     if (a < b) parent[b] = a;
     else parent[a] = b;
+    return true;
   }
 };
 
@@ -384,6 +386,10 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
   // across the edges at that vertex (union-find over all corners; a walk around each
   // vertex measured no faster).
   {
+    // Every union joins two corners at the same vertex x, so the fans at x are its
+    // corners less the unions that merged two classes there (no find per corner).
+    std::vector<Index> fans(nv, 0);
+    for (const Triangle& t : ws.triangles) ++fans[t[0]], ++fans[t[1]], ++fans[t[2]];
     DisjointSets corners(std::size_t(wf) * 3);
     for (Index e = 0; e < ne; ++e) {
       const Index* c = et.corners.data() + et.offsets[e];
@@ -392,12 +398,10 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
       for (Index end = 0; end < 2; ++end) {
         const Index x = et.ends[e][end];
         const Index c0 = corner_at(ws, c[0], x);
-        for (Index j = 1; j < k; ++j) corners.unite(c0, corner_at(ws, c[j], x));
+        for (Index j = 1; j < k; ++j)
+          if (corners.unite(c0, corner_at(ws, c[j], x))) --fans[x];
       }
     }
-    std::vector<Index> fans(nv, 0);
-    for (Index h = 0; h < 3 * wf; ++h)
-      if (corners.find(h) == h) ++fans[corner_tail(ws, h)];
     std::size_t count = 0, first = 0;
     for (std::size_t v = 0; v < nv; ++v)
       if (fans[v] > 1 && count++ == 0) first = v;
