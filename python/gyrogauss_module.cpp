@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -703,7 +704,50 @@ py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocitie
   return d;
 }
 
+// The overhead benchmark's baseline (tools/bench/python_overhead.py): the library calls
+// of curvature() / simulate_many() alone, in this process (same allocator state, same
+// data), timed in C++ as CPU time of the calling thread. Not API.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+double cpp_baseline(const Mesh& m, const std::string& what, py::handle positions, py::handle velocities, double time,
+                    int threads) {
+  const HalfedgeMesh& mesh = m.mesh();
+  if (what == "curvature") {
+    py::gil_scoped_release release;
+    const double t0 = thread_seconds();
+    const Curvature c = compute_curvature(mesh);
+    return thread_seconds() - t0;
+  }
+  if (what != "simulate_many") throw UsageError("cpp_baseline: curvature or simulate_many");
+  std::vector<Vec3> ps, vs;
+  py::object kp, kv;
+  const std::span<const Vec3> P = vec3_span(positions, "positions", ps, kp);
+  const std::span<const Vec3> V = vec3_span(velocities, "velocities", vs, kv);
+  const MeshLocator& locator = m.locator();
+  py::gil_scoped_release release;
+  const double t0 = thread_seconds();
+  const FieldModel fm = build_field_model(mesh, FieldModelKind::face, {});
+  const WalkSurface surface = WalkSurface::build(mesh, fm, DiskParameters{1.0, 1.0, 1.0}, Vec3{});
+  double speed2 = 0;
+  for (const Vec3& v : V) speed2 = std::max(speed2, norm2(v));
+  WalkLimits limits;
+  limits.max_time = time;
+  limits.crossing_cap_base = 1e7;
+  limits.crossing_cap_per_time = 1e4 * std::sqrt(speed2) / std::max(shortest_edge(mesh), 1e-300);
+  ManyOptions many;
+  many.threads = threads;
+  const std::vector<DiskResult> out = simulate_many(surface, locator, P, V, limits, WalkOptions{}, many);
+  return thread_seconds() - t0;
+}
+
 void add_simulate_many(py::module_& m) {
+  m.def("_cpp_baseline", &cpp_baseline, "mesh"_a, "what"_a, "positions"_a = py::none(), "velocities"_a = py::none(),
+        "time"_a = 0.0, "threads"_a = 1,
+        "The overhead benchmark's baseline (tools/bench/python_overhead.py): the library calls of curvature() "
+        "or simulate_many() alone, timed in C++ (thread CPU seconds). Not API.");
   m.def("simulate_many", &simulate_many, "mesh"_a, "positions"_a, "velocities"_a, "mass"_a, "spin_momentum"_a,
         "time"_a = py::none(), "crossings"_a = py::none(), "threads"_a = py::none(), py::kw_only(),
         "field"_a = "face", "gravity"_a = py::none(), "axial_inertia"_a = 1.0, "reference"_a = "",

@@ -12,8 +12,12 @@ Makes (once) the 1.31M-face mesh `gyrogauss generate sphere:R=1 --resolution 8`,
                  once on both sides: the Python Mesh keeps it between calls).
 Times are CPU time of the calling thread on both sides (time.thread_time, and
 CLOCK_THREAD_CPUTIME_ID in C++), so that other jobs on a shared machine do not count; hence
---threads 1 (the default) for the measurement. The C++ and Python runs alternate
-(--rounds); the ratio is Python / C++ of the minima. Prints a table and one JSON line.
+--threads 1 (the default) for the measurement. The overhead is Python / C++ of the minima,
+C++ being the same library calls without the binding run in the same process
+(gyrogauss._cpp_baseline: same allocator and page state, same data); the separate C++
+program's figure is printed beside it (on this project's VM it came out slower than both,
+by 15-25%: first-touch page faults depend on the process's allocator state). The runs
+alternate (--rounds). Prints a table and one JSON line.
 """
 import argparse
 import json
@@ -72,8 +76,15 @@ def main():
 
     cpp = {"curvature_s": float("inf"), "simulate_many_s": float("inf")}
     py = {"curvature_s": float("inf"), "simulate_many_s": float("inf")}
+    inproc = {"curvature_s": float("inf"), "simulate_many_s": float("inf")}
     crossings_py = None
     for _ in range(a.rounds):
+        # The same library calls without the binding, in this process (gyrogauss._cpp_baseline).
+        if hasattr(gg, "_cpp_baseline"):
+            for _ in range(a.reps):
+                inproc["curvature_s"] = min(inproc["curvature_s"], gg._cpp_baseline(mesh, "curvature"))
+                inproc["simulate_many_s"] = min(inproc["simulate_many_s"], gg._cpp_baseline(
+                    mesh, "simulate_many", P, V, a.time, a.threads))
         out = subprocess.run([str(bench), str(mesh_path), starts, str(a.time), str(a.reps), str(a.threads)],
                              check=True, capture_output=True, text=True).stdout
         r = json.loads(out)
@@ -99,8 +110,11 @@ def main():
               "crossings": crossings_cpp}
     for key in ("curvature_s", "simulate_many_s"):
         ratio = py[key] / cpp[key] if cpp[key] == cpp[key] else float("nan")
-        print(f"  {key[:-2]:14s} C++ {cpp[key]:.4f} s   Python {py[key]:.4f} s   overhead {100 * (ratio - 1):+.1f}%")
-        result[key[:-2]] = {"cpp_s": cpp[key], "python_s": py[key], "overhead": ratio - 1}
+        ratio_in = py[key] / inproc[key]
+        print(f"  {key[:-2]:14s} Python {py[key]:.4f} s | same calls in C++ in this process {inproc[key]:.4f} s: "
+              f"overhead {100 * (ratio_in - 1):+.1f}% | C++ program {cpp[key]:.4f} s: {100 * (ratio - 1):+.1f}%")
+        result[key[:-2]] = {"python_s": py[key], "cpp_in_process_s": inproc[key], "overhead": ratio_in - 1,
+                            "cpp_program_s": cpp[key], "overhead_vs_program": ratio - 1}
     print(json.dumps(result))
     return 0
 
