@@ -8,9 +8,14 @@
 //     here, on soups with every kind of defect, buckets of more than 64 halfedges included;
 //   - HalfedgeMesh::build(soup, EdgeTable&&) == build(soup, const EdgeTable&);
 //   - is_exactly_collinear (a static filter before CGAL) == exact integer arithmetic on
-//     lattice points scaled by powers of two from 2^-600 to 2^600.
+//     lattice points scaled by powers of two from 2^-600 to 2^600;
+//   - the binary PLY reader's fast paths (fixed vertex records, uchar-counted triangle
+//     lists) == its general loop (the same files with a layout the fast paths do not
+//     take), results and messages, on random meshes with polygons, bad indices and
+//     truncations, both byte orders.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -323,6 +328,101 @@ TEST(LoadFastPaths, CollinearityMatchesExactIntegerArithmetic) {
   }
   EXPECT_GT(collinear, tried / 3);  // both answers exercised
   EXPECT_LT(collinear, tried);
+}
+
+// A binary PLY of `positions` and `faces`; `general` gives the layout the reader's fast
+// paths do not take (an extra empty list on each vertex, ushort face counts). The bytes
+// end `cut` bytes into face `cut_face`'s record when cut_face < faces.size().
+std::string ply_bytes(const std::vector<Vec3>& positions, const std::vector<std::vector<std::int32_t>>& faces,
+                      bool general, bool big_endian, bool doubles, std::size_t cut_face, std::size_t cut) {
+  std::string h = "ply\nformat " + std::string(big_endian ? "binary_big_endian" : "binary_little_endian") + " 1.0\n";
+  h += "element vertex " + std::to_string(positions.size()) + "\n";
+  const char* t = doubles ? "double" : "float";
+  h += std::string("property ") + t + " x\nproperty " + t + " y\nproperty " + t + " z\n";
+  if (general) h += "property list uchar int extra\n";
+  h += "element face " + std::to_string(faces.size()) + "\n";
+  h += std::string("property list ") + (general ? "ushort" : "uchar") + " int vertex_indices\nend_header\n";
+  std::string d = h;
+  auto put = [&](const void* p, std::size_t n) {
+    std::string b(static_cast<const char*>(p), n);
+    if (big_endian) std::reverse(b.begin(), b.end());
+    d += b;
+  };
+  for (const Vec3& p : positions) {
+    for (int c = 0; c < 3; ++c) {
+      const double x = p[c];
+      if (doubles) put(&x, 8);
+      else {
+        const float f = float(x);
+        put(&f, 4);
+      }
+    }
+    if (general) d += '\0';
+  }
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const std::size_t start = d.size();
+    if (general) {
+      const std::uint16_t n = std::uint16_t(faces[f].size());
+      put(&n, 2);
+    } else {
+      const std::uint8_t n = std::uint8_t(faces[f].size());
+      put(&n, 1);
+    }
+    for (std::int32_t v : faces[f]) put(&v, 4);
+    if (f == cut_face) return d.substr(0, start + (general ? cut + 1 : cut));  // the same index bytes
+  }
+  return d;
+}
+
+std::string import_outcome(const std::string& bytes, TriangleSoup& soup, std::size_t& polygons) {
+  try {
+    ImportResult r = import_mesh_bytes(bytes, "ply");
+    soup = std::move(r.soup);
+    polygons = r.polygons_triangulated;
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+TEST(LoadFastPaths, BinaryPlyFastPathsEqualTheGeneralLoop) {
+  std::size_t refused = 0, truncated = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    const std::size_t nv = 5 + seed % 23;
+    std::vector<Vec3> positions(nv);
+    for (Vec3& p : positions) p = {unit(rng), unit(rng), unit(rng)};
+    if (seed % 7 == 0) positions[seed % nv].y = -0.0;
+    std::uniform_int_distribution<std::int32_t> vertex(0, std::int32_t(nv) - 1);
+    std::vector<std::vector<std::int32_t>> faces(20 + seed % 17);
+    for (auto& f : faces) {
+      const std::size_t corners = rng() % 6 == 0 ? 4 + rng() % 2 : 3;
+      for (std::size_t k = 0; k < corners; ++k) f.push_back(vertex(rng));
+    }
+    if (seed % 4 == 1) faces[rng() % faces.size()][rng() % 3] = (seed % 8 == 1) ? -1 : std::int32_t(nv);
+    if (seed % 9 == 2) faces[rng() % faces.size()] = {0, 1};  // too few corners
+    std::size_t cut_face = faces.size(), cut = 0;
+    if (seed % 5 == 3) cut_face = rng() % faces.size(), cut = rng() % (1 + 4 * faces[cut_face].size());
+    for (bool big : {false, true})
+      for (bool doubles : {false, true}) {
+        TriangleSoup fast, general;
+        std::size_t fast_polygons = 0, general_polygons = 0;
+        const std::string a = import_outcome(ply_bytes(positions, faces, false, big, doubles, cut_face, cut), fast, fast_polygons);
+        const std::string b =
+            import_outcome(ply_bytes(positions, faces, true, big, doubles, cut_face, cut), general, general_polygons);
+        ASSERT_EQ(a, b) << "seed " << seed;
+        if (!a.empty()) {
+          ++refused;
+          truncated += a.find("truncated") != std::string::npos;
+          continue;
+        }
+        EXPECT_EQ(fast_polygons, general_polygons) << "seed " << seed;
+        expect_bit_identical(fast, general, "seed " + std::to_string(seed));
+      }
+  }
+  EXPECT_GT(refused, 20u);  // bad indices, short faces and truncations all met
+  EXPECT_GT(truncated, 8u);
 }
 
 }  // namespace

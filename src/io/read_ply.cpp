@@ -128,6 +128,10 @@ class DataCursor {
     return true;
   }
   std::size_t remaining() const { return data_.size(); }
+  // Binary fast paths (read_ply): the bytes ahead, and stepping over n of them (n <=
+  // remaining(), checked by the caller).
+  const char* peek() const { return data_.data(); }
+  void advance(std::size_t n) { data_.remove_prefix(n); }
 
  private:
   std::string_view data_;
@@ -246,7 +250,53 @@ void read_ply(std::string_view data, ImportResult& out) {
     if (is_face) reserve_huge(triangles, std::size_t(std::min(e.count, max_items)));
     have_faces = have_faces || ((is_face || is_strip) && e.count > 0);
 
+    // Binary fast paths for the common layouts, with the same results as the general
+    // loop below: a vertex element of scalars only (fixed-size records: x, y, z read at
+    // their offsets, in property order as below), and a face element whose only
+    // property is a list of 1-byte count and 32-bit indices (a triangle whose indices
+    // are in range is taken at once). Anything else -- a short record at the end, a
+    // polygon, an index out of range -- goes through the general loop for that item,
+    // which reads it again from the same place and says what is wrong.
+    const bool binary = format != Format::Ascii;
+    const bool swap = format == Format::BinaryBig;
+    std::size_t record = 0;
+    std::vector<std::size_t> offset(e.properties.size(), 0);
+    bool fixed_vertex = binary && is_vertex;
+    for (std::size_t i = 0; i < e.properties.size() && fixed_vertex; ++i) {
+      if (e.properties[i].is_list) fixed_vertex = false;
+      offset[i] = record;
+      record += type_size(e.properties[i].type);
+    }
+    const bool fast_face = binary && is_face && e.properties.size() == 1 && e.properties[0].is_list &&
+                           roles[0] == Role::Indices && type_size(e.properties[0].count_type) == 1 &&
+                           (e.properties[0].type == Type::Int32 || e.properties[0].type == Type::UInt32);
+    const bool signed_indices = fast_face && e.properties[0].type == Type::Int32;
+
     for (std::uint64_t item = 0; item < e.count; ++item) {
+      if (fixed_vertex && cursor.remaining() >= record) {
+        const char* at = cursor.peek();
+        Vec3 p;
+        for (std::size_t i = 0; i < e.properties.size(); ++i)
+          if (roles[i] != Role::Skip)
+            p[roles[i] == Role::X ? 0 : (roles[i] == Role::Y ? 1 : 2)] =
+                load_as_double(at + offset[i], e.properties[i].type, swap);
+        positions.push_back(p);
+        cursor.advance(record);
+        continue;
+      }
+      if (fast_face && cursor.remaining() >= 13 && static_cast<unsigned char>(*cursor.peek()) == 3) {
+        const char* at = cursor.peek() + 1;
+        std::int64_t v[3];
+        for (int k = 0; k < 3; ++k)
+          v[k] = signed_indices ? std::int64_t(load<std::int32_t>(at + 4 * k, swap))
+                                : std::int64_t(load<std::uint32_t>(at + 4 * k, swap));
+        const std::int64_t n = std::int64_t(vertex_count);
+        if (v[0] >= 0 && v[0] < n && v[1] >= 0 && v[1] < n && v[2] >= 0 && v[2] < n) {
+          triangles.push_back({Index(v[0]), Index(v[1]), Index(v[2])});
+          cursor.advance(13);
+          continue;
+        }
+      }
       auto truncated = [&] {
         return InputError("truncated: the data ends in " + e.name + " " + std::to_string(item) + " of " +
                           std::to_string(e.count));
