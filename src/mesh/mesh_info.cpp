@@ -64,14 +64,37 @@ MeshInfo mesh_info(const HalfedgeMesh& mesh) {
     const double area = 0.5 * norm(cross(b - a, p - a));
     c.area += area;
   }
-  for (Index e = 0; e < mesh.num_edges(); ++e)
-    ++info.components[fc.component[mesh.face(mesh.edge_halfedge(e))]].edges;
+  // Per edge and per vertex: the component counts, and (same order as always) the edge
+  // length sums and the bounding box, in one pass each. With one component (the common
+  // case) the counts need no component lookup.
+  const bool single = fc.count == 1;
+  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (Index e = 0; e < mesh.num_edges(); ++e) {
+    const Index h = mesh.edge_halfedge(e);
+    if (!single) ++info.components[fc.component[mesh.face(h)]].edges;
+    const double len = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+    sum += len;
+    lo = std::min(lo, len);
+    hi = std::max(hi, len);
+  }
+  if (single) info.components[0].edges = mesh.num_edges();
+  bool first = true;
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
     if (mesh.is_isolated_vertex(v)) {
       ++info.isolated_vertices;
       continue;
     }
-    ++info.components[fc.component[mesh.face(mesh.vertex_halfedge(v))]].vertices;
+    if (!single) ++info.components[fc.component[mesh.face(mesh.vertex_halfedge(v))]].vertices;
+    else ++info.components[0].vertices;
+    const Vec3& p = mesh.position(v);
+    if (first) {
+      info.bbox_min = info.bbox_max = p;
+      first = false;
+    }
+    for (int k = 0; k < 3; ++k) {
+      info.bbox_min[k] = std::min(info.bbox_min[k], p[k]);
+      info.bbox_max[k] = std::max(info.bbox_max[k], p[k]);
+    }
   }
   for (const auto& loop : boundary_loops(mesh))
     ++info.components[fc.component[mesh.face(mesh.twin(loop.front()))]].boundary_loops;
@@ -88,31 +111,10 @@ MeshInfo mesh_info(const HalfedgeMesh& mesh) {
   }
   info.closed = info.boundary_edges == 0 && info.faces > 0;
 
-  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (Index e = 0; e < mesh.num_edges(); ++e) {
-    const Index h = mesh.edge_halfedge(e);
-    const double len = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-    sum += len;
-    lo = std::min(lo, len);
-    hi = std::max(hi, len);
-  }
   if (mesh.num_edges() > 0) {
     info.min_edge_length = lo;
     info.max_edge_length = hi;
     info.mean_edge_length = sum / mesh.num_edges();
-  }
-  bool first = true;
-  for (Index v = 0; v < mesh.num_vertices(); ++v) {
-    if (mesh.is_isolated_vertex(v)) continue;
-    const Vec3& p = mesh.position(v);
-    if (first) {
-      info.bbox_min = info.bbox_max = p;
-      first = false;
-    }
-    for (int k = 0; k < 3; ++k) {
-      info.bbox_min[k] = std::min(info.bbox_min[k], p[k]);
-      info.bbox_max[k] = std::max(info.bbox_max[k], p[k]);
-    }
   }
   return info;
 }
