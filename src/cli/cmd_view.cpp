@@ -135,8 +135,8 @@ void add_view(CLI::App& app, Runner& run) {
   sub->add_option("--color", a->color, "K (default): a diverging map of K with a legend; none: grey");
   sub->add_option("--method", a->method, "K from: defect (default, angle defect / vertex area) or jet (vertex jets)");
   add_jet_options(sub, a->jet);
-  sub->add_option("--path", a->paths, "A path CSV of simulate -o (t,x,y,z,face,...) on this mesh; repeatable")
-      ->allow_extra_args(false);
+  sub->add_option("--path", a->paths,
+                  "Path CSVs of simulate -o (t,x,y,z,face,...) on this mesh: --path A.csv B.csv, or --path repeated");
   sub->add_option("--simulate", a->simulate,
                   "Run simulate on MESH with these options, given as one quoted argument (e.g. --simulate \"--position "
                   "3,0,0 --velocity 0,1,0 --mass 1 --spin-momentum 1 --time 20\"), and draw its path first; repeatable")
