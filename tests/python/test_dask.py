@@ -19,6 +19,8 @@ def load_example():
     return mod
 
 
+# Debian 12's tornado and distributed 2022.12 warn about their own event-loop use.
+@pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
 def test_dask_sweep_equals_the_serial_sweep():
     sd = load_example()
     tasks = sd.grid(["sphere:R=1@3", "torus:a=2,b=1@20"], [0.5, 2.0], [0.7, 1.3])
