@@ -8,7 +8,8 @@ probe, view, up). Checks per page:
   - the canvas drew the colour map (warm on the sphere, K > 0) and the path's colour at
     the path's visible samples;
   - K's sign on the torus: its outer ring warm, its inner ring cool;
-  - the animation: the canvas at two times differs around the disk and nowhere else.
+  - the animation: the canvas at two times differs around the disk and nowhere else, and
+    a playing page's clock advances (3 s of virtual time).
 One --screenshot run checks the real screenshot path too. Exit 77 (ctest: skipped) when
 there is no chromium. Usage: view_test.py --binary gyrogauss --out DIR [--meshes DIR]...
 """
@@ -233,6 +234,18 @@ def main():
             (img, probe), (img2, probe2) = shots
             path_colour_found(img, probe, name)
             disk_moves(img, probe, img2, probe2, name)
+
+    # Playing (no t=): the animation loop runs; after 3 s of the browser's virtual time the
+    # page's clock has moved on from the start, with no error on the way.
+    with tempfile.TemporaryDirectory() as profile:
+        p = subprocess.run(browser_args(exe, profile) + ["--virtual-time-budget=3000", "--dump-dom", "file://" +
+                           os.path.abspath(os.path.join(a.out, "torus.html"))], capture_output=True, text=True,
+                           timeout=120)
+    m = re.search(r'<span id="time">t = ([0-9.e+-]+) of', p.stdout)
+    title = re.search(r"<title>(.*?)</title>", p.stdout, re.S)
+    check(m is not None and float(m.group(1)) > 0 and title and title.group(1) == "gyrogauss view: ready"
+          and not console_errors(p.stderr),
+          f"torus playing: the clock advanced to t = {m.group(1) if m else '?'} without errors")
 
     # The real screenshot path (what tools/make-pictures.sh uses) on the sphere page.
     shot = os.path.join(a.out, "sphere.png")
