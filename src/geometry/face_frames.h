@@ -31,7 +31,8 @@ FaceFrame face_frame(const Vec3& p0, const Vec3& p1, const Vec3& p2);
 // Stores only the two axes per face (48 bytes); the origin is the mesh's first vertex of
 // the face, and the normal, area and corners are recomputed exactly on each call (the
 // walk keeps its own packed copy of the corners: docs/performance.md, "The walk's memory").
-// Keeps a reference to the mesh, which must outlive it.
+// Keeps pointers to the mesh's position and triangle arrays: the mesh must outlive it
+// and keep its geometry (moving the HalfedgeMesh object is fine, its arrays move along).
 class FaceFrames {
  public:
   FaceFrames() = default;
@@ -61,15 +62,15 @@ class FaceFrames {
     return {fr.corner[0], fr.corner[1], fr.corner[2]};
   }
 
-  const Vec3& origin(Index f) const { return mesh_->position(mesh_->triangle(f)[0]); }
+  const Vec3& origin(Index f) const { return pos_[tri_[f][0]]; }
   const Vec3& x_axis(Index f) const { return axes_[at(f)].x; }
   const Vec3& y_axis(Index f) const { return axes_[at(f)].y; }
   Vec3 normal(Index f) const { return frame(f).normal; }
   double area(Index f) const { return frame(f).area; }
   // Everything about face f, recomputed.
   FaceFrame frame(Index f) const {
-    const Triangle& t = mesh_->triangle(f);
-    return face_frame(mesh_->position(t[0]), mesh_->position(t[1]), mesh_->position(t[2]));
+    const Triangle& t = tri_[f];
+    return face_frame(pos_[t[0]], pos_[t[1]], pos_[t[2]]);
   }
 
   // Frame coordinates -> 3D point / vector, and back (orthogonal projection onto the
@@ -98,7 +99,8 @@ class FaceFrames {
     Vec3 x, y;
   };
   Index at(Index f) const { return slot_.empty() ? f : slot_[f]; }
-  const HalfedgeMesh* mesh_ = nullptr;
+  const Vec3* pos_ = nullptr;
+  const Triangle* tri_ = nullptr;
   std::vector<Axes> axes_;   // F, in slot order
   std::vector<Index> slot_;  // F, or empty (identity)
 };
@@ -107,7 +109,8 @@ template <class PerFace>
 FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, std::vector<Index> slot, PerFace&& per_face) {
   const Index nf = mesh.num_faces();
   FaceFrames fr;
-  fr.mesh_ = &mesh;
+  fr.pos_ = mesh.positions().data();
+  fr.tri_ = mesh.triangles().data();
   fr.axes_.resize(nf);
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
@@ -125,7 +128,8 @@ template <class PerFace>
 FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, PerFace&& per_face) {
   const Index nf = mesh.num_faces();
   FaceFrames fr;
-  fr.mesh_ = &mesh;
+  fr.pos_ = mesh.positions().data();
+  fr.tri_ = mesh.triangles().data();
   fr.axes_.reserve(nf);
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
