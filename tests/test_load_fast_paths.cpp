@@ -211,7 +211,7 @@ TEST(LoadFastPaths, LoadMeshEqualsImportThenLoadSoupOnBinaryStl) {
 }
 
 // The edge table as it was built before (a 64-bit bucket array), restated.
-EdgeTable reference_edge_table(const TriangleSoup& soup) {
+EdgeTable reference_edge_table(const TriangleSoup& soup, std::vector<std::array<Index, 2>>& ends) {
   const std::size_t nv = soup.positions.size(), nh = soup.triangles.size() * 3;
   std::vector<Index> start(nv + 1, 0);
   for (std::size_t h = 0; h < nh; ++h) ++start[std::min(corner_tail(soup, Index(h)), corner_head(soup, Index(h))) + 1];
@@ -230,9 +230,9 @@ EdgeTable reference_edge_table(const TriangleSoup& soup) {
     std::sort(bucket.begin() + start[v], bucket.begin() + start[v + 1]);
     for (std::size_t i = start[v]; i < start[v + 1];) {
       const Index w = Index(bucket[i] >> 32);
-      const Index e = Index(t.ends.size());
-      t.ends.push_back({Index(v), w});
+      const Index e = Index(t.offsets.size());
       t.offsets.push_back(Index(k));
+      ends.push_back({Index(v), w});
       for (; i < start[v + 1] && Index(bucket[i] >> 32) == w; ++i) {
         t.corners[k++] = Index(bucket[i]);
         t.corner_edge[Index(bucket[i])] = e;
@@ -243,8 +243,11 @@ EdgeTable reference_edge_table(const TriangleSoup& soup) {
   return t;
 }
 
-void expect_same_table(const EdgeTable& a, const EdgeTable& b, const std::string& what) {
-  EXPECT_EQ(a.ends, b.ends) << what;
+// `ends`: the reference's edge ends, against EdgeTable::ends.
+void expect_same_table(const TriangleSoup& soup, const EdgeTable& a, const EdgeTable& b,
+                       const std::vector<std::array<Index, 2>>& ends, const std::string& what) {
+  ASSERT_EQ(a.num_edges(), Index(ends.size())) << what;
+  for (Index e = 0; e < a.num_edges(); ++e) ASSERT_EQ(a.ends(soup, e), ends[e]) << what << ": edge " << e;
   EXPECT_EQ(a.offsets, b.offsets) << what;
   EXPECT_EQ(a.corners, b.corners) << what;
   EXPECT_EQ(a.corner_edge, b.corner_edge) << what;
@@ -260,14 +263,20 @@ TEST(LoadFastPaths, EdgeTableEqualsTheBucketConstruction) {
     TriangleSoup soup;
     soup.positions.resize(nv);
     for (std::size_t f = 0; f < 40 * seed; ++f) soup.triangles.push_back({pick(rng), pick(rng), pick(rng)});
-    expect_same_table(EdgeTable::build(soup), reference_edge_table(soup), "seed " + std::to_string(seed));
+    std::vector<std::array<Index, 2>> ends;
+    const EdgeTable reference = reference_edge_table(soup, ends);
+    expect_same_table(soup, EdgeTable::build(soup), reference, ends, "seed " + std::to_string(seed));
   }
   for (int levels = 0; levels <= 3; ++levels) {
     const TriangleSoup s = test::subdivided_sphere(levels);
-    expect_same_table(EdgeTable::build(s), reference_edge_table(s), "sphere " + std::to_string(levels));
+    std::vector<std::array<Index, 2>> ends;
+    const EdgeTable reference = reference_edge_table(s, ends);
+    expect_same_table(s, EdgeTable::build(s), reference, ends, "sphere " + std::to_string(levels));
   }
   TriangleSoup empty;
-  expect_same_table(EdgeTable::build(empty), reference_edge_table(empty), "empty");
+  std::vector<std::array<Index, 2>> no_ends;
+  const EdgeTable reference = reference_edge_table(empty, no_ends);
+  expect_same_table(empty, EdgeTable::build(empty), reference, no_ends, "empty");
 }
 
 TEST(LoadFastPaths, BuildConsumingTheEdgeTableEqualsBuildFromIt) {

@@ -48,9 +48,7 @@ EdgeTable EdgeTable::build(const TriangleSoup& soup) {
   reserve_huge(t.corner_edge, nh);
   t.corner_edge.resize(nh);
   t.offsets.reserve(nh / 2 + 2);
-  t.ends.reserve(nh / 2 + 1);
   advise_huge_pages(t.offsets.data(), t.offsets.capacity() * sizeof(Index));
-  advise_huge_pages(t.ends.data(), t.ends.capacity() * sizeof(t.ends[0]));
   auto other_end = [&](Index h, Index v) {
     const Index x = corner_tail(soup, h), y = corner_head(soup, h);
     return x == v ? y : x;
@@ -87,8 +85,7 @@ EdgeTable EdgeTable::build(const TriangleSoup& soup) {
     }
     for (std::size_t i = 0; i < m;) {
       const Index w = Index(key[i] >> 32);
-      const Index e = Index(t.ends.size());
-      t.ends.push_back({Index(v), w});
+      const Index e = Index(t.offsets.size());
       t.offsets.push_back(Index(first + i));
       for (; i < m && Index(key[i] >> 32) == w; ++i) {
         const Index h = Index(key[i] & 0xFFFFFFFFu);

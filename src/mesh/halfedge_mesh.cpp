@@ -48,16 +48,12 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   if (et.corner_edge.size() != std::size_t(nf) * 3)
     throw std::invalid_argument("HalfedgeMesh::build: edge table of another soup");
 
-  // Edge e's ends, smaller first: ends[e], which is what its first corner joins. Taken
-  // from the corner so that a consumed table's `ends` can be freed at once.
   auto end_names = [&](Index e) {
-    const Index c = et.corners[et.offsets[e]];
-    const Index a = corner_tail(soup, c), b = corner_head(soup, c);
-    return edge_name(std::min(a, b), std::max(a, b));
+    const std::array<Index, 2> ends = et.ends(soup, e);
+    return edge_name(ends[0], ends[1]);
   };
   HalfedgeMesh m;
   const Index ne = et.num_edges();
-  if (owned != nullptr) std::vector<std::array<Index, 2>>().swap(owned->ends);  // ne is taken: only messages used ends
   Index nb = 0;
   for (Index e = 0; e < ne; ++e) {
     const Index k = et.valence(e);
@@ -68,11 +64,11 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   const Index ni = 3 * nf;
   // The big arrays on huge pages (io/huge_pages.h): first-touching them page by page
   // was a fifth of loading a 1.31M-face mesh on the project's VM.
+  // tail_ is made after the twins, once a consumed table's corners and offsets are
+  // freed, so that the two never peak together (880 -> 757 MB at 10M faces).
   reserve_huge(m.twin_, ni + nb);
-  reserve_huge(m.tail_, ni + nb);
   reserve_huge(m.edge_halfedge_, ne);
   m.twin_.assign(ni + nb, kInvalidIndex);
-  m.tail_.resize(ni + nb);
   m.edge_halfedge_.resize(ne);
   m.boundary_next_.assign(nb, kInvalidIndex);
   m.boundary_prev_.assign(nb, kInvalidIndex);
@@ -84,11 +80,11 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
     m.edge_.resize(ni + nb);
     for (Index h = 0; h < ni; ++h) m.edge_[h] = et.corner_edge[h];
   }
-  for (Index h = 0; h < ni; ++h) m.tail_[h] = corner_tail(soup, h);
 
   // Twins; a boundary halfedge for each edge with one face. Its tail is the interior
   // halfedge's head.
   std::vector<Index> boundary_out(nv, kInvalidIndex);  // outgoing boundary halfedge per vertex
+  std::vector<Index> boundary_tail(nb);                // tail of boundary halfedge ni + i
   Index next_b = ni;
   for (Index e = 0; e < ne; ++e) {
     const Index* c = et.corners.data() + et.offsets[e];
@@ -104,19 +100,24 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
       const Index b = next_b++;
       m.twin_[c[0]] = b;
       m.twin_[b] = c[0];
-      m.tail_[b] = corner_head(soup, c[0]);
+      const Index tail = boundary_tail[b - ni] = corner_head(soup, c[0]);
       m.edge_[b] = e;
-      Index& slot = boundary_out[m.tail_[b]];
+      Index& slot = boundary_out[tail];
       if (slot != kInvalidIndex)
-        throw InputError("non-manifold vertex " + std::to_string(m.tail_[b]) +
+        throw InputError("non-manifold vertex " + std::to_string(tail) +
                          " (several boundary fans meet there)");
       slot = b;
     }
   }
-  if (owned != nullptr) {  // the table is done with: corners, offsets
+  if (owned != nullptr) {  // the table is done with: corners, offsets (num_edges() is 0 now)
     std::vector<Index>().swap(owned->corners);
     std::vector<Index>().swap(owned->offsets);
   }
+  reserve_huge(m.tail_, ni + nb);
+  m.tail_.resize(ni + nb);
+  for (Index h = 0; h < ni; ++h) m.tail_[h] = corner_tail(soup, h);
+  for (Index i = 0; i < nb; ++i) m.tail_[ni + i] = boundary_tail[i];
+  std::vector<Index>().swap(boundary_tail);
   // Boundary loops: the boundary halfedge b = (u -> w) continues with the boundary
   // halfedge leaving w.
   for (Index b = ni; b < ni + nb; ++b) {

@@ -395,8 +395,9 @@ ValidationReport validate(const TriangleSoup& soup, EdgeTable* edges_out) {
       const Index* c = et.corners.data() + et.offsets[e];
       const Index k = et.valence(e);
       if (k < 2) continue;
+      const std::array<Index, 2> ends = et.ends(ws, e);
       for (Index end = 0; end < 2; ++end) {
-        const Index x = et.ends[e][end];
+        const Index x = ends[end];
         const Index c0 = corner_at(ws, c[0], x);
         for (Index j = 1; j < k; ++j)
           if (corners.unite(c0, corner_at(ws, c[j], x))) --fans[x];
