@@ -1,0 +1,154 @@
+// The walk's locality order (docs/performance.md, "The walk's memory") is invisible at the
+// API: WalkSurface's unpacked faces and crossings equal what FaceFrames and FaceTransport
+// compute independently, the slots are a permutation, and a walk on a copy of the mesh
+// with its faces shuffled (a different file numbering, the same geometry and field) gives
+// the same trajectory, bit for bit, with the faces renamed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dynamics/walk.h"
+#include "geometry/field_model.h"
+#include "geometry/transport.h"
+#include "mesh/halfedge_mesh.h"
+#include "surfaces/surface.h"
+
+namespace gg {
+namespace {
+
+std::vector<TriangleSoup> meshes() {
+  std::vector<TriangleSoup> out;
+  out.push_back(unit_icosphere(3));
+  GenerateOptions o;
+  o.resolution = 24;
+  o.irregular = true;
+  o.seed = 5;
+  out.push_back(generate_mesh(*parse_surface("saddle"), o));  // open: boundary edges
+  out.push_back(generate_mesh(*parse_surface("torus:a=2,b=0.7"), o));
+  o.resolution = 3;
+  o.irregular = false;
+  out.push_back(generate_mesh(*parse_surface("ellipsoid:a=1,b=1.5,c=2"), o));
+  return out;
+}
+
+TEST(WalkOrder, UnpackedValuesEqualTheIndependentFramesAndTransport) {
+  for (const TriangleSoup& soup : meshes()) {
+    const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+    const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+    const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.4, 1.0}, {});
+    const FaceFrames fr = FaceFrames::build(mesh);
+    const FaceTransport tr = FaceTransport::build(mesh, fr);
+    const Index nf = mesh.num_faces();
+    std::vector<char> seen(nf, 0);
+    for (Index f = 0; f < nf; ++f) {
+      const Index w = S.slot_of_face(f);
+      ASSERT_LT(w, nf);
+      EXPECT_FALSE(seen[w]) << "slot " << w << " taken twice";
+      seen[w] = 1;
+      EXPECT_EQ(S.face_of_slot(w), f);
+      const WalkFace F = S.face(f);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(F.corner[i], fr.corner(f, i)) << "face " << f;
+        const Complex e = fr.corner(f, (i + 1) % 3) - fr.corner(f, i);
+        EXPECT_EQ(F.edge_len[i], std::abs(e));
+        EXPECT_EQ(F.inv_edge_len[i], 1.0 / std::abs(e));
+        EXPECT_EQ(F.edge_dir[i], e / std::abs(e));
+        const Index h = 3 * f + Index(i);
+        const WalkCrossing c = S.crossing(h);
+        if (mesh.is_boundary_halfedge(mesh.twin(h))) {
+          EXPECT_EQ(c.twin, kInvalidIndex);
+          continue;
+        }
+        EXPECT_EQ(c.twin, mesh.twin(h));
+        EXPECT_EQ(c.rotation, tr.rotation(h));
+        EXPECT_EQ(c.angle, tr.rotation_angle(h));
+      }
+      EXPECT_EQ(F.cyclotron_frequency, 0.4 * field.face_mean(f));
+      // The frame axes are stored in slot order and read back through it.
+      EXPECT_EQ(S.frames().x_axis(f), fr.x_axis(f));
+      EXPECT_EQ(S.frames().y_axis(f), fr.y_axis(f));
+    }
+    // The angle sum at a vertex against an independent sum of the corner angles (the
+    // frames' corners, any order): equal to rounding.
+    for (Index v = 0; v < mesh.num_vertices(); ++v) {
+      double sum = 0;
+      mesh.for_each_outgoing(v, [&](Index h) { sum += S.corner_angle(h); });
+      EXPECT_NEAR(S.vertex_angle_sum(v), sum, 1e-14);
+    }
+  }
+}
+
+// Records every sample.
+struct Recorder final : WalkSampleSink {
+  std::vector<WalkSample> samples;
+  void on_sample(const WalkSample& s) override { samples.push_back(s); }
+};
+
+TEST(WalkOrder, ShuffledFaceNumberingGivesTheSameTrajectory) {
+  std::mt19937_64 rng(16);
+  for (const TriangleSoup& soup : meshes()) {
+    TriangleSoup shuffled = soup;
+    std::vector<Index> perm(soup.triangles.size());  // new face k is old face perm[k]
+    std::iota(perm.begin(), perm.end(), Index(0));
+    std::shuffle(perm.begin(), perm.end(), rng);
+    for (std::size_t k = 0; k < perm.size(); ++k) shuffled.triangles[k] = soup.triangles[perm[k]];
+    std::vector<Index> new_of_old(perm.size());
+    for (std::size_t k = 0; k < perm.size(); ++k) new_of_old[perm[k]] = Index(k);
+    const HalfedgeMesh a = HalfedgeMesh::build(soup), b = HalfedgeMesh::build(shuffled);
+    for (const double L : {0.0, 0.9}) {
+      // The same field on both (the face model's vertex curvature is accumulated in face
+      // order, so building it on each mesh would differ in the last bits: that is the
+      // field's summation order, not the walk's numbering).
+      const FieldModel f0 = FieldModel::build(a, FieldModelKind::face);
+      std::vector<double> flux_b(perm.size());
+      for (std::size_t k = 0; k < perm.size(); ++k) flux_b[k] = f0.flux(perm[k]);
+      const FieldModel fa = FieldModel::from_face_flux(a, FieldModelKind::face, {f0.face_flux().begin(), f0.face_flux().end()});
+      const FieldModel fb = FieldModel::from_face_flux(b, FieldModelKind::face, flux_b);
+      const WalkSurface Sa = WalkSurface::build(a, fa, {1.0, L, 1.0}, {0, 0, L > 0 ? -0.3 : 0.0});
+      const WalkSurface Sb = WalkSurface::build(b, fb, {1.0, L, 1.0}, {0, 0, L > 0 ? -0.3 : 0.0});
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (int s = 0; s < 20; ++s) {
+        WalkState st;
+        st.face = Index(u(rng) * double(a.num_faces() - 1));
+        const WalkFace F = Sa.face(st.face);
+        st.position = (F.corner[0] + F.corner[1] + F.corner[2]) / 3.0;
+        st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
+        WalkState stb = st;
+        stb.face = new_of_old[st.face];
+        WalkLimits lim;
+        lim.max_time = 8.0;
+        WalkOptions opt;
+        opt.boundary = BoundaryPolicy::reflect;
+        opt.sample_dt = 0.25;
+        Recorder ra, rb;
+        const WalkResult wa = walk(Sa, st, lim, opt, &ra), wb = walk(Sb, stb, lim, opt, &rb);
+        ASSERT_EQ(ra.samples.size(), rb.samples.size());
+        // A vertex pass sums the vertex's corner angles in the mesh's face order (for the
+        // same bits as before the reordering): across two numberings that is rounding.
+        if (wa.vertex_events > 0) continue;
+        EXPECT_GT(wa.crossings, 0u);
+        for (std::size_t k = 0; k < ra.samples.size(); ++k) {
+          const WalkState &x = ra.samples[k].state, &y = rb.samples[k].state;
+          ASSERT_EQ(new_of_old[x.face], y.face) << "sample " << k;
+          EXPECT_EQ(x.position, y.position);
+          EXPECT_EQ(x.velocity, y.velocity);
+          EXPECT_EQ(x.psi, y.psi);
+          EXPECT_EQ(x.t, y.t);
+          EXPECT_EQ(Sa.energy(x), Sb.energy(y));
+        }
+        EXPECT_EQ(wa.crossings, wb.crossings);
+        EXPECT_EQ(wa.vertex_events, wb.vertex_events);
+        EXPECT_EQ(wa.stop_reason, wb.stop_reason);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gg
