@@ -29,12 +29,14 @@
 #include "core/vec.h"
 #include "dynamics/locate.h"
 #include "geometry/curvature.h"
+#include "geometry/curvature_summary.h"
 #include "geometry/face_frames.h"
 #include "geometry/field_model.h"
 #include "geometry/holonomy.h"
 #include "geometry/transport.h"
 #include "io/export.h"
 #include "mesh/load.h"
+#include "reconstruction/jet_curvature.h"
 #include "reconstruction/jets.h"
 #include "reconstruction/reconstructed_surface.h"
 #include "reconstruction/surface_fields.h"
@@ -301,29 +303,6 @@ JetOptions jet_options(int degree, int rings, const std::string& fitter) {
   return o;
 }
 
-// --field of compare and converge (as the CLI's parse_field_list).
-std::vector<FieldModelKind> field_list(const std::string& text, bool analytic_surface) {
-  std::vector<FieldModelKind> kinds;
-  if (text == "all") {
-    kinds = parse_field_model_kinds("all");
-    kinds.push_back(FieldModelKind::jet);
-    if (analytic_surface) kinds.push_back(FieldModelKind::exact);
-    return kinds;
-  }
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    const FieldModelKind k = parse_field_model_kind(text.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (k == FieldModelKind::exact && !analytic_surface)
-      throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "
-                       "reconstruction, whose field model is jet");
-    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return kinds;
-}
-
 // The start of compare / converge: position and velocity together, or neither (speed).
 bool explicit_start(const py::object& position, const py::object& velocity, bool speed_given, Vec3& p, Vec3& v) {
   if (position.is_none() != velocity.is_none()) throw UsageError("--position and --velocity go together");
@@ -355,37 +334,18 @@ py::dict curvature(const Mesh& m, const std::string& method, const std::string& 
   const HalfedgeMesh& mesh = m.mesh();
   Curvature c;
   std::optional<Jets> jets;
-  std::vector<double> H, k1, k2;
-  double jet_total = 0, k_min = 0, k_max = 0, total_area = 0;
+  JetCurvatureColumns jc;
+  CurvatureSummary summary;
   std::optional<CurvatureError> err;
   {
     py::gil_scoped_release release;
     c = compute_curvature(mesh, {area_kind});
-    const Index nv = mesh.num_vertices();
     if (jet_method) {
       // As gyrogauss curvature --method jet: K becomes the jets' K (0 at isolated vertices).
       jets = fit_vertex_jets(mesh, jo);
-      H.assign(nv, 0.0), k1.assign(nv, 0.0), k2.assign(nv, 0.0);
-      for (Index v = 0; v < nv; ++v) {
-        const VertexJet& j = jets->vertex[v];
-        if (!j.valid) {
-          c.curvature_density[v] = 0;
-          continue;
-        }
-        c.curvature_density[v] = j.gaussian_curvature();
-        H[v] = j.mean_curvature(), k1[v] = j.k1, k2[v] = j.k2;
-        jet_total += c.curvature_density[v] * c.vertex_area[v];
-      }
+      jc = apply_jet_curvature(*jets, c);
     }
-    bool any = false;
-    for (Index v = 0; v < nv; ++v) {
-      if (mesh.is_isolated_vertex(v)) continue;
-      const double k = c.curvature_density[v];
-      k_min = any ? std::min(k_min, k) : k;
-      k_max = any ? std::max(k_max, k) : k;
-      any = true;
-    }
-    for (double a : c.face_area) total_area += a;
+    summary = summarize_curvature(mesh, c);
     if (ref) err = compare_with_surface(mesh, c, *ref);
   }
   const auto gb = [](const GaussBonnet& g) {
@@ -402,9 +362,9 @@ py::dict curvature(const Mesh& m, const std::string& method, const std::string& 
   d["method"] = method;
   d["gauss_bonnet"] = gb(c.total);
   d["components"] = comps;
-  d["K_min"] = k_min;
-  d["K_max"] = k_max;
-  d["total_area"] = total_area;
+  d["K_min"] = summary.K_min;
+  d["K_max"] = summary.K_max;
+  d["total_area"] = summary.total_area;
   std::vector<std::uint8_t> boundary = std::move(c.boundary);
   d["boundary"] = adopt(std::move(boundary)).attr("view")("bool");
   d["angle_sum"] = adopt(std::move(c.angle_sum));
@@ -414,13 +374,13 @@ py::dict curvature(const Mesh& m, const std::string& method, const std::string& 
   d["face_area"] = adopt(std::move(c.face_area));
   d["K"] = adopt(std::move(c.curvature_density));
   if (jets) {
-    d["H"] = adopt(std::move(H));
-    d["k1"] = adopt(std::move(k1));
-    d["k2"] = adopt(std::move(k2));
+    d["H"] = adopt(std::move(jc.H));
+    d["k1"] = adopt(std::move(jc.k1));
+    d["k2"] = adopt(std::move(jc.k2));
     d["jet"] = py::dict("degree"_a = jets->degree, "fallbacks"_a = jets->fallbacks,
                         "boundary_vertices"_a = jets->boundary_vertices, "max_rings"_a = jets->max_rings,
-                        "max_condition"_a = jets->max_condition, "sum_K_area"_a = jet_total,
-                        "sum_K_area_minus_two_pi_chi"_a = jet_total - c.total.two_pi_chi);
+                        "max_condition"_a = jets->max_condition, "sum_K_area"_a = jc.sum_K_area,
+                        "sum_K_area_minus_two_pi_chi"_a = jc.sum_K_area - c.total.two_pi_chi);
   }
   if (err) {
     d["error"] = py::dict("max"_a = err->max, "l2"_a = err->l2, "reference"_a = ref->spec());
@@ -799,7 +759,7 @@ py::dict compare(const std::string& surface, std::optional<int> resolution, bool
     throw UsageError("--resolution and --irregular are for a surface spec, not for the mesh file " + surface);
   }
   CompareOptions o;
-  o.fields = field_list(field, !mesh_file);
+  o.fields = parse_field_list(field, !mesh_file);
   o.jets = jet_options(jet_degree, jet_rings, jet_fitter);
   o.samples = parse_compare_samples(samples);
   o.sample_seed = seed;
@@ -863,7 +823,7 @@ py::dict converge(const std::string& surface, int levels, std::optional<int> sta
   else if (irregular) throw UsageError("--irregular is for a surface spec, not for the mesh file " + surface);
   ConvergeOptions o;
   o.quantity = parse_converge_quantity(quantity);
-  o.fields = field_list(field, !mesh_file);
+  o.fields = parse_field_list(field, !mesh_file);
   if (geometry != "mesh" && geometry != "smooth")
     throw UsageError("unknown --geometry '" + geometry + "' (expected mesh or smooth)");
   o.smooth_geometry = geometry == "smooth";

@@ -16,7 +16,9 @@
 #include "cli/common.h"
 #include "core/error.h"
 #include "geometry/curvature.h"
+#include "geometry/curvature_summary.h"
 #include "io/export.h"
+#include "reconstruction/jet_curvature.h"
 #include "reconstruction/jets.h"
 #include "surfaces/surface.h"
 
@@ -44,26 +46,7 @@ OutputKind output_kind(const std::string& path) {
   throw UsageError("-o " + path + ": unknown output format (expected .csv, .ply or .vtk)");
 }
 
-// Symmetric colour range of the PLY colour map: the 98th percentile of |K| over
-// non-isolated vertices, so that a few spikes (sharp CAD corners, scan noise) do not
-// wash the rest out to white; the largest |K| if that percentile is 0.
-double colour_range(const HalfedgeMesh& mesh, const std::vector<double>& k) {
-  std::vector<double> a;
-  a.reserve(k.size());
-  for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (!mesh.is_isolated_vertex(v)) a.push_back(std::abs(k[v]));
-  if (a.empty()) return 0;
-  const std::size_t i = std::min(a.size() - 1, std::size_t(0.98 * double(a.size())));
-  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(i), a.end());
-  double r = a[i];
-  if (r == 0) r = *std::max_element(a.begin(), a.end());
-  return r;
-}
-
-// The jet columns of --method jet: H, k1, k2 per vertex (0 at isolated vertices).
-struct JetColumns {
-  std::vector<double> H, k1, k2;
-};
+using JetColumns = JetCurvatureColumns;
 
 void write_csv(const std::string& path, const HalfedgeMesh& mesh, const Curvature& c, const JetColumns* jet) {
   std::ofstream out(path);
@@ -126,38 +109,17 @@ int run_curvature(const CurvatureArgs& args) {
   // Gauss-Bonnet balance stays the angle defect's (exact), beside sum K_jet A_v - 2 pi chi.
   std::optional<Jets> jets;
   JetColumns jet_columns;
-  double jet_total = 0;
   if (jet_method) {
     jets = fit_vertex_jets(mesh, jet_options);
-    const Index nv = mesh.num_vertices();
-    jet_columns.H.assign(nv, 0.0), jet_columns.k1.assign(nv, 0.0), jet_columns.k2.assign(nv, 0.0);
-    for (Index v = 0; v < nv; ++v) {
-      const VertexJet& j = jets->vertex[v];
-      if (!j.valid) {
-        c.curvature_density[v] = 0;
-        continue;
-      }
-      c.curvature_density[v] = j.gaussian_curvature();
-      jet_columns.H[v] = j.mean_curvature();
-      jet_columns.k1[v] = j.k1;
-      jet_columns.k2[v] = j.k2;
-      jet_total += c.curvature_density[v] * c.vertex_area[v];
-    }
+    jet_columns = apply_jet_curvature(*jets, c);
   }
+  const double jet_total = jet_columns.sum_K_area;
   const JetColumns* jet_out = jet_method ? &jet_columns : nullptr;
-  double k_min = 0, k_max = 0, total_area = 0;
-  bool any = false;
-  for (Index v = 0; v < mesh.num_vertices(); ++v) {
-    if (mesh.is_isolated_vertex(v)) continue;
-    const double k = c.curvature_density[v];
-    k_min = any ? std::min(k_min, k) : k;
-    k_max = any ? std::max(k_max, k) : k;
-    any = true;
-  }
-  for (double a : c.face_area) total_area += a;
+  const CurvatureSummary summary = summarize_curvature(mesh, c);
+  const double k_min = summary.K_min, k_max = summary.K_max, total_area = summary.total_area;
   std::optional<CurvatureError> err;
   if (reference) err = compare_with_surface(mesh, c, *reference);
-  const double range = colour_range(mesh, c.curvature_density);
+  const double range = symmetric_colour_range(mesh, c.curvature_density);
 
   if (out_kind == OutputKind::csv) write_csv(args.output, mesh, c, jet_out);
   if (out_kind == OutputKind::mesh) write_mesh_output(args.output, mesh, c, range, jet_out);

@@ -117,28 +117,6 @@ bool names_mesh_file(const std::string& positional) {
   return std::filesystem::is_regular_file(positional, ec);
 }
 
-std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface) {
-  std::vector<FieldModelKind> kinds;
-  if (text == "all") {
-    kinds = parse_field_model_kinds("all");
-    kinds.push_back(FieldModelKind::jet);
-    if (analytic_surface) kinds.push_back(FieldModelKind::exact);
-    return kinds;
-  }
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    const FieldModelKind k = parse_field_model_kind(text.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (k == FieldModelKind::exact && !analytic_surface)
-      throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "
-                       "reconstruction, whose field model is jet");
-    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return kinds;
-}
-
 void add_jet_options(CLI::App* sub, JetArgs& args) {
   sub->add_option("--jet-degree", args.degree,
                   "Degree of the vertex jets of the reconstruction: 2, 3 or 4 (default; docs/model.md, \"The "

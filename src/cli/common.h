@@ -47,11 +47,6 @@ void check_output_path(const std::string& path, const std::string& option);
 // compare / converge: a positional that names an existing file is a mesh (CLI contract).
 bool names_mesh_file(const std::string& positional);
 
-// --field of compare and converge: one model, a comma-separated list, or "all" (face,
-// linear, vertex, galerkin, jet, and exact where there is an analytic surface). exact
-// without one is a UsageError.
-std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
-
 // --jet-degree D, --jet-rings K and --jet-fitter own|cgal of the commands that fit jets (docs/model.md, "The
 // reconstructed surface"), and their parsing (UsageError for values out of range).
 struct JetArgs {

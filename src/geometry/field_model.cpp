@@ -60,6 +60,28 @@ std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name) {
   return {parse_field_model_kind(name)};
 }
 
+std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface) {
+  std::vector<FieldModelKind> kinds;
+  if (text == "all") {
+    kinds = parse_field_model_kinds("all");
+    kinds.push_back(FieldModelKind::jet);
+    if (analytic_surface) kinds.push_back(FieldModelKind::exact);
+    return kinds;
+  }
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    const FieldModelKind k = parse_field_model_kind(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (k == FieldModelKind::exact && !analytic_surface)
+      throw UsageError("--field exact needs an analytic surface; the smooth side of a mesh file is its "
+                       "reconstruction, whose field model is jet");
+    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return kinds;
+}
+
 FieldModelKind parse_field_model_kind(const std::string& name) {
   if (name == "face") return FieldModelKind::face;
   if (name == "linear") return FieldModelKind::linear;

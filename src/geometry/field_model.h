@@ -44,6 +44,11 @@ bool needs_surface(FieldModelKind kind);
 // As parse_field_model_kind, and "all" for the four mesh models face, linear, vertex,
 // galerkin (a study that has the surfaces adds jet and exact itself).
 std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name);
+// The --field list of compare and converge: comma-separated names, duplicates dropped, or
+// "all": the four mesh models, jet, and exact when the smooth side is an analytic surface
+// (analytic_surface; a mesh file's smooth side is its reconstruction, so exact is then a
+// UsageError).
+std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
 const char* to_string(FieldModelKind kind);
 
 class FieldModel {

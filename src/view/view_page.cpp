@@ -21,8 +21,10 @@
 
 #include "core/error.h"
 #include "geometry/curvature.h"
+#include "geometry/curvature_summary.h"
 #include "geometry/face_frames.h"
 #include "io/export.h"
+#include "reconstruction/jet_curvature.h"
 #include "view/three_embed.h"
 
 namespace gg::view {
@@ -368,27 +370,13 @@ void require_three() {
 
 std::vector<double> view_vertex_curvature(const HalfedgeMesh& mesh, const ViewOptions& o) {
   Curvature c = compute_curvature(mesh, {});
-  if (!o.jet_method) return c.curvature_density;
-  const Jets jets = fit_vertex_jets(mesh, o.jets);
-  std::vector<double> k(mesh.num_vertices(), 0.0);
-  for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (jets.vertex[v].valid) k[v] = jets.vertex[v].gaussian_curvature();
-  return k;
+  if (o.jet_method) apply_jet_curvature(fit_vertex_jets(mesh, o.jets), c);
+  return std::move(c.curvature_density);
 }
 
-// The rule of `curvature -o` (cli/cmd_curvature.cpp): the 98th percentile of |K| over
-// non-isolated vertices, so a few spikes do not wash the rest out; the largest |K| if 0.
+// The rule of `curvature -o`: the symmetric range of geometry/curvature_summary.h.
 double view_colour_range(const HalfedgeMesh& mesh, const std::vector<double>& k) {
-  std::vector<double> a;
-  a.reserve(k.size());
-  for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (!mesh.is_isolated_vertex(v)) a.push_back(std::abs(k[v]));
-  if (a.empty()) return 0;
-  const std::size_t i = std::min(a.size() - 1, std::size_t(0.98 * double(a.size())));
-  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(i), a.end());
-  double r = a[i];
-  if (r == 0) r = *std::max_element(a.begin(), a.end());
-  return r;
+  return symmetric_colour_range(mesh, k);
 }
 
 std::string view_page_html(const HalfedgeMesh& mesh, const std::vector<ViewPath>& paths, const ViewOptions& o) {
