@@ -88,10 +88,11 @@ int run_top(const TopArgs& a) {
   check_output_path(a.html, "--html");
   if (!a.html.empty()) view::require_three();
   const std::filesystem::path script = a.plot.empty() ? std::filesystem::path{} : require_plot_script("plot_top.py");
+  o.keep_path = !a.html.empty();
   const TopStudyResult r = run_top_study(o);
   if (!a.output.empty()) write_csv(a.output, r);
   if (!a.plot.empty()) make_plot(script, a.plot, r, a.output);
-  if (!a.html.empty()) {  // the page (docs/view.md): the walk rerun with every sample kept (view/top_path.h)
+  if (!a.html.empty()) {  // the page (docs/view.md): the study's walk with every sample kept
     const view::TopMeshPath p = view::top_mesh_path(o, r);
     view::ViewOptions vo;
     vo.title = "Lagrange's top as the disk on an icosphere of level " + std::to_string(a.resolution);

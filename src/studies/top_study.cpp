@@ -44,9 +44,15 @@ std::string message_bound(double x) {
 // multiple of sample_dt; crossing samples are left out so the spacing stays uniform).
 class TopTrackSink final : public WalkSampleSink {
  public:
-  TopTrackSink(const WalkSurface& surface, TopTrack& track) : surface_(surface), track_(track) {}
+  // path: null, or where every sample goes (TopStudyOptions::keep_path).
+  TopTrackSink(const WalkSurface& surface, TopTrack& track, std::vector<PathSample>* path)
+      : surface_(surface), track_(track), path_(path) {}
   void on_sample(const WalkSample& sample) override {
     const double e = surface_.energy(sample.state);
+    if (path_) {
+      const WalkState& st = sample.state;
+      path_->push_back({st.t, surface_.position_3d(st), st.face, surface_.velocity_3d(st), st.psi, e});
+    }
     if (sample.kind == SampleKind::start) {
       energy0_ = e;
       scale_ = std::max(std::abs(e), 0.5 * surface_.disk().mass * std::norm(sample.state.velocity));
@@ -64,6 +70,7 @@ class TopTrackSink final : public WalkSampleSink {
  private:
   const WalkSurface& surface_;
   TopTrack& track_;
+  std::vector<PathSample>* path_;
   double energy0_ = 0.0, scale_ = 1.0, max_error_ = 0.0;
   Vec3 last_position_;
 };
@@ -147,6 +154,7 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
     so.control_psi_error = false;  // psi is not reported; the speed of a cusped top passes through 0
     const SmoothWalkResult w = walk_smooth(S, r.disk.position, v0, so);
     for (const SmoothWalkSample& s : w.samples) {
+      if (o.keep_path) r.path.push_back({s.t, s.position, s.face, s.velocity, s.psi, s.energy});
       r.mesh_track.t.push_back(s.t);
       r.mesh_track.theta.push_back(angle_between(s.position, Vec3{0, 0, 1}));
       r.mesh_track.phi.push_back(std::atan2(s.position.y, s.position.x));
@@ -169,7 +177,7 @@ TopStudyResult run_top_study(const TopStudyOptions& o) {
   limits.max_time = o.time;
   WalkOptions options;
   options.sample_dt = r.sample_dt;
-  TopTrackSink sink(walk_surface, r.mesh_track);
+  TopTrackSink sink(walk_surface, r.mesh_track, o.keep_path ? &r.path : nullptr);
   const WalkResult w = walk(walk_surface, start, limits, options, &sink);
   r.crossings = w.crossings;
   r.vertex_events = w.vertex_events;

@@ -11,6 +11,7 @@
 
 #include "core/vec.h"
 #include "geometry/field_model.h"
+#include "io/path_export.h"
 #include "reconstruction/jets.h"
 #include "smooth/top.h"
 
@@ -27,6 +28,9 @@ struct TopStudyOptions {
   bool smooth_geometry = false;
   JetOptions jets;
   double samples_per_period = 400.0;  // sample_dt = nutation period (quadrature) / this
+  // true: TopStudyResult::path keeps every sample of the walk (face crossings too), with
+  // face, velocity, psi and energy: the path `top --html` draws.
+  bool keep_path = false;
 };
 
 // theta(t), phi(t) of one of the three descriptions; phi unwrapped.
@@ -46,6 +50,7 @@ struct TopStudyResult {
   double sample_dt = 0.0;
   double start_speed_offset = 0.0;  // > 0: the speed given to a start at rest (see .cpp)
   double max_relative_energy_error = 0.0;  // of the mesh walk, at the samples
+  std::vector<PathSample> path;  // with options.keep_path: every sample of the walk
 };
 
 // Throws InputError for an invalid top (LagrangeTop::validate), a non-positive time, a

@@ -1,7 +1,6 @@
-// The path of `top --html`: the top study (studies/top_study.h) keeps theta and phi only,
-// so the page's path is the same walk run again with every sample kept (face, position,
-// psi): the same icosphere, field model, disk, start and sample_dt as run_top_study, and
-// checked against the study's final position (the walk is deterministic).
+// The path of `top --html`: the top study's own walk, every sample kept
+// (TopStudyOptions::keep_path: face, position, velocity, psi, energy), on the study's
+// icosphere, generated again here (a few ms; the study does not hand its mesh out).
 #pragma once
 
 #include <vector>
@@ -17,8 +16,8 @@ struct TopMeshPath {
   std::vector<PathSample> samples;
 };
 
-// Throws std::runtime_error (an internal error) if the rerun does not end where the study's
-// walk ended.
+// The icosphere of `options` and the study's path. Throws std::runtime_error (an internal
+// error) if the study was run without options.keep_path.
 TopMeshPath top_mesh_path(const TopStudyOptions& options, const TopStudyResult& study);
 
 }  // namespace gg::view
