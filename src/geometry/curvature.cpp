@@ -98,12 +98,25 @@ void compute_angle_defect_and_area(const HalfedgeMesh& mesh, AngleDefectAndArea&
   thread_local std::vector<VertexAccumulator> acc;  // reused: no allocation in a steady loop
   acc.assign(nv, VertexAccumulator{});
   out.face_area.resize(nf);
+  // The corners' positions and accumulators are scattered reads that miss the cache on
+  // big meshes: prefetch those of the face kPrefetch ahead (no effect on the arithmetic;
+  // 0-5% on the 1.31M-face benchmark, within the noise of a shared machine).
+  constexpr Index kPrefetch = 24;
+  const Index nf_ahead = nf > kPrefetch ? nf - kPrefetch : 0;
+  VertexAccumulator* const a = acc.data();
   for (Index f = 0; f < nf; ++f) {
     const Triangle& t = tris[f];
+    if (f < nf_ahead) [[likely]] {
+      const Triangle& ahead = tris[f + kPrefetch];
+      for (int i = 0; i < 3; ++i) {
+        __builtin_prefetch(pos.data() + ahead[i]);
+        __builtin_prefetch(a + ahead[i], 1);
+      }
+    }
     FaceGeometry g;
     face_geometry(pos[t[0]], pos[t[1]], pos[t[2]], g);
     out.face_area[f] = 0.5 * g.twice_area;
-    scatter_face(t, g, acc.data());
+    scatter_face(t, g, a);
   }
   // Boundary vertices from the boundary halfedges (few, sequential), not per vertex.
   out.boundary.assign(nv, 0);

@@ -4,7 +4,9 @@
 //     normalised dot product per corner (the textbook way),
 //   - a face-wise variant with one atan2 per corner and plain summation (what the
 //     complex-product sum replaces),
-//   - the full compute_curvature (adds components, Gauss-Bonnet, K_v).
+//   - the full compute_curvature (adds components, Gauss-Bonnet, K_v),
+//   - a blocked, structure-of-arrays (SSE2-vectorised) face pass tried for issue 16,
+//     bit-identical to the library and checked against it, kept as a measured negative result.
 // Goal: under 25 ms per 1M faces on one core. Prints the ratio to the baseline.
 //   bench_curvature [--level N] [google-benchmark flags]
 #include <benchmark/benchmark.h>
@@ -12,6 +14,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <map>
 #include <numbers>
 #include <string>
@@ -48,6 +54,178 @@ void BM_CurvatureFacewise(benchmark::State& state) {
     benchmark::DoNotOptimize(out.angle_defect.data());
     benchmark::ClobberMemory();
   }
+  set_counters(state);
+}
+
+constexpr double kTwoPiHi = 6.283185307179586232;
+constexpr double kTwoPiLo = 2.4492935982947064e-16;
+constexpr double kPiHi = 3.141592653589793116;
+constexpr double kPiLo = 1.2246467991473532e-16;
+
+// A variant of the library kernel tried for issue 16 and kept here as a measured
+// negative result: the face pass in blocks of 256 faces as structure of arrays (gather
+// the corners' positions, then a branch-free loop that GCC vectorises with SSE2, blends
+// for the choice of the edges next to the longest one, sqrtpd; software prefetch of the
+// corners 16 faces ahead and of the block's accumulators), then the same scalar
+// scatter into the vertices' products. Bit-identical to the library (the same operations
+// in the same order per face), but not faster: the gather into the block and the reload
+// cost what the vector arithmetic saves; the pass is bound by the scattered reads of
+// positions and accumulators, and the per-vertex atan2, not by the face arithmetic.
+struct PrevAccumulator {
+  double re = 1, im = 0, area = 0;
+  int winding = 0;
+  void multiply(double zr, double zi) {
+    double nr = re * zr - im * zi;
+    double ni = re * zi + im * zr;
+    winding += int(im < 0.0) & int(ni >= 0.0);
+    const double mag = std::abs(nr) + std::abs(ni);
+    if (!(mag >= 0x1p-100 && mag <= 0x1p100) && mag > 0 && mag < HUGE_VAL) [[unlikely]] {
+      const int e = std::ilogb(mag);
+      nr = std::ldexp(nr, -e);
+      ni = std::ldexp(ni, -e);
+    }
+    re = nr;
+    im = ni;
+  }
+};
+
+constexpr gg::Index kBlock = 256;
+
+struct FaceBlock {
+  alignas(64) double x[3][kBlock], y[3][kBlock], z[3][kBlock];
+  alignas(64) double dot[3][kBlock], c2[kBlock], bound[kBlock];
+};
+
+constexpr gg::Index kPrefetch = 16;
+
+[[gnu::always_inline]] inline void face_block(const gg::Vec3* __restrict pos, const gg::Triangle* __restrict tris, gg::Index f0,
+                                              gg::Index n, gg::Index nf, const PrevAccumulator* acc, FaceBlock& b,
+                                              double* __restrict face_area) {
+  for (gg::Index j = 0; j < n; ++j) {
+    const gg::Triangle& t = tris[f0 + j];
+    // The corners of a face kPrefetch ahead (within the mesh) and this face's
+    // accumulators, which the scatter after this block touches: both are scattered
+    // reads that miss the cache on big meshes.
+    if (f0 + j + kPrefetch < nf) {
+      const gg::Triangle& ahead = tris[f0 + j + kPrefetch];
+      for (int i = 0; i < 3; ++i) __builtin_prefetch(pos + ahead[i]);
+    }
+    for (int i = 0; i < 3; ++i) __builtin_prefetch(acc + t[i], 1);
+    for (int i = 0; i < 3; ++i) {
+      const gg::Vec3& p = pos[t[i]];
+      b.x[i][j] = p.x;
+      b.y[i][j] = p.y;
+      b.z[i][j] = p.z;
+    }
+  }
+  double* __restrict d0 = b.dot[0];
+  double* __restrict d1 = b.dot[1];
+  double* __restrict d2 = b.dot[2];
+  double* __restrict c2 = b.c2;
+  double* __restrict bound = b.bound;
+  const double* __restrict x0 = b.x[0];
+  const double* __restrict x1 = b.x[1];
+  const double* __restrict x2 = b.x[2];
+  const double* __restrict y0 = b.y[0];
+  const double* __restrict y1 = b.y[1];
+  const double* __restrict y2 = b.y[2];
+  const double* __restrict z0 = b.z[0];
+  const double* __restrict z1 = b.z[1];
+  const double* __restrict z2 = b.z[2];
+  for (gg::Index j = 0; j < n; ++j) {
+    // e0 = p1 - p0, e1 = p2 - p1, e2 = p0 - p2 (face_geometry's order).
+    const double e0x = x1[j] - x0[j], e0y = y1[j] - y0[j], e0z = z1[j] - z0[j];
+    const double e1x = x2[j] - x1[j], e1y = y2[j] - y1[j], e1z = z2[j] - z1[j];
+    const double e2x = x0[j] - x2[j], e2y = y0[j] - y2[j], e2z = z0[j] - z2[j];
+    const double l0 = e0x * e0x + e0y * e0y + e0z * e0z;
+    const double l1 = e1x * e1x + e1y * e1y + e1z * e1z;
+    const double l2 = e2x * e2x + e2y * e2y + e2z * e2z;
+    d0[j] = -(e0x * e2x + e0y * e2y + e0z * e2z);
+    d1[j] = -(e1x * e0x + e1y * e0y + e1z * e0z);
+    d2[j] = -(e2x * e1x + e2y * e1y + e2z * e1z);
+    // k = longest edge (face_geometry's tie rule); u = e[k + 1], v = e[k + 2].
+    const bool s1 = l1 >= l0 && l1 >= l2;
+    const bool s2 = !s1 && l2 >= l0;
+    const double ux = s1 ? e2x : (s2 ? e0x : e1x), uy = s1 ? e2y : (s2 ? e0y : e1y), uz = s1 ? e2z : (s2 ? e0z : e1z);
+    const double vx = s1 ? e0x : (s2 ? e1x : e2x), vy = s1 ? e0y : (s2 ? e1y : e2y), vz = s1 ? e0z : (s2 ? e1z : e2z);
+    const double lu = s1 ? l2 : (s2 ? l0 : l1), lv = s1 ? l0 : (s2 ? l1 : l2);
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    c2[j] = nx * nx + ny * ny + nz * nz;
+    bound[j] = 0.5 * lu * lv;
+  }
+  for (gg::Index j = 0; j < n; ++j)
+    if (c2[j] < bound[j]) [[unlikely]] {  // a needle: see face_geometry
+      const gg::Triangle& t = tris[f0 + j];
+      c2[j] = gg::twice_area_squared_accurate(pos[t[0]], pos[t[1]], pos[t[2]]);
+    }
+  gg::Index j = 0;
+#if defined(__SSE2__)
+  // std::sqrt does not vectorise under -fmath-errno; sqrtpd is the same correctly
+  // rounded square root, two at a time.
+  for (; j + 2 <= n; j += 2) _mm_store_pd(c2 + j, _mm_sqrt_pd(_mm_load_pd(c2 + j)));
+#endif
+  for (; j < n; ++j) c2[j] = std::sqrt(c2[j]);
+  for (j = 0; j < n; ++j) face_area[f0 + j] = 0.5 * c2[j];
+}
+
+void BM_BlockedSoaFacePass(benchmark::State& state) {
+  const auto& m = mesh();
+  const auto pos = m.positions();
+  const auto tris = m.triangles();
+  const gg::Index nv = m.num_vertices(), nf = m.num_faces();
+  std::vector<PrevAccumulator> acc(nv);
+  static FaceBlock block;
+  gg::AngleDefectAndArea out;
+  gg::compute_angle_defect_and_area(m, out);  // sized once
+  for (auto _ : state) {
+    acc.assign(nv, PrevAccumulator{});
+    for (gg::Index f0 = 0; f0 < nf; f0 += kBlock) {
+      const gg::Index n = std::min(kBlock, nf - f0);
+      face_block(pos.data(), tris.data(), f0, n, nf, acc.data(), block, out.face_area.data());
+      for (gg::Index j = 0; j < n; ++j) {
+        const gg::Triangle& t = tris[f0 + j];
+        const double c = block.c2[j], third = c / 6.0;  // c2 now holds |n_f|
+        for (int i = 0; i < 3; ++i) {
+          PrevAccumulator& a = acc[t[i]];
+          a.area += third;
+          const double d = block.dot[i][j];
+          if (std::abs(d) + c > 0) [[likely]]
+            a.multiply(d, c);
+        }
+      }
+    }
+    out.boundary.assign(nv, 0);
+    for (gg::Index h = m.num_interior_halfedges(); h < m.num_halfedges(); ++h) out.boundary[m.tail(h)] = 1;
+    for (gg::Index v = 0; v < nv; ++v) {
+      const PrevAccumulator& z = acc[v];
+      out.barycentric_area[v] = z.area;
+      if (m.is_isolated_vertex(v)) {
+        out.angle_sum[v] = out.angle_defect[v] = out.boundary_turning[v] = 0;
+        continue;
+      }
+      const double a = std::atan2(z.im + 0.0, z.re);
+      const double w = double(z.winding + int(z.im < 0.0));
+      out.angle_sum[v] = (kTwoPiHi * w + a) + kTwoPiLo * w;
+      if (out.boundary[v]) {
+        const double k = 1.0 - 2.0 * w;
+        out.boundary_turning[v] = (kPiHi * k - a) + kPiLo * k;
+        out.angle_defect[v] = 0;
+      } else {
+        const double k = 1.0 - w;
+        out.angle_defect[v] = (kTwoPiHi * k - a) + kTwoPiLo * k;
+        out.boundary_turning[v] = 0;
+      }
+    }
+    benchmark::DoNotOptimize(out.angle_defect.data());
+    benchmark::ClobberMemory();
+  }
+  // Bit-identical to the library kernel, or the comparison above means nothing.
+  gg::AngleDefectAndArea lib;
+  gg::compute_angle_defect_and_area(m, lib);
+  if (lib.angle_sum != out.angle_sum || lib.angle_defect != out.angle_defect ||
+      lib.boundary_turning != out.boundary_turning || lib.face_area != out.face_area ||
+      lib.barycentric_area != out.barycentric_area)
+    state.SkipWithError("blocked variant differs from the library kernel");
   set_counters(state);
 }
 
@@ -136,6 +314,7 @@ int main(int argc, char** argv) {
       break;
     }
   benchmark::RegisterBenchmark("curvature_facewise", BM_CurvatureFacewise)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("blocked_soa_face_pass", BM_BlockedSoaFacePass)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("atan2_per_corner", BM_CurvatureAtan2PerCorner)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("naive_baseline_acos_per_vertex", BM_NaiveBaselineAcosPerVertex)
       ->Unit(benchmark::kMillisecond)->UseRealTime();
