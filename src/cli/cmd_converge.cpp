@@ -69,7 +69,7 @@ int run_converge(const ConvergeArgs& a) {
   ConvergeOptions o;
   o.quantity = parse_converge_quantity(a.quantity);
   o.fields = parse_field_list(a.field, !mesh_file);
-  o.smooth_geometry = parse_geometry(a.geometry);
+  o.smooth_geometry = report::parse_geometry(a.geometry);
   o.jets = parse_jet_args(a.jet);
   if (o.smooth_geometry && a.field != "face")
     throw UsageError("--geometry smooth studies the reconstruction itself: --field is for the mesh geometry");

@@ -73,7 +73,7 @@ int run_top(const TopArgs& a) {
   o.time = a.time;
   o.resolution = a.resolution;
   o.field = parse_field_model_kind(a.field);
-  o.smooth_geometry = parse_geometry(a.geometry);
+  o.smooth_geometry = report::parse_geometry(a.geometry);
   o.jets = parse_jet_args(a.jet);
   if (o.smooth_geometry && a.field != "face")
     throw UsageError("--geometry smooth feels the reconstructed surface's own K: --field is for the mesh walk");

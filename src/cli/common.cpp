@@ -138,14 +138,6 @@ JetOptions parse_jet_args(const JetArgs& args) {
   return o;
 }
 
-bool parse_geometry(const std::string& name) {
-  if (name == "mesh") return false;
-  if (name == "smooth") return true;
-  throw UsageError("unknown --geometry '" + name + "' (expected mesh or smooth)");
-}
-
-nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
-
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
 }  // namespace gg::cli

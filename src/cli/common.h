@@ -47,6 +47,7 @@ void check_output_path(const std::string& path, const std::string& option);
 // compare / converge: a positional that names an existing file is a mesh (CLI contract).
 bool names_mesh_file(const std::string& positional);
 
+
 // --jet-degree D, --jet-rings K and --jet-fitter own|cgal of the commands that fit jets (docs/model.md, "The
 // reconstructed surface"), and their parsing (UsageError for values out of range).
 struct JetArgs {
@@ -55,11 +56,6 @@ struct JetArgs {
 };
 void add_jet_options(CLI::App* sub, JetArgs& args);
 JetOptions parse_jet_args(const JetArgs& args);
-
-// --geometry mesh|smooth: true for smooth (the reconstructed surface), UsageError otherwise.
-bool parse_geometry(const std::string& name);
-
-nlohmann::json to_json(const Vec3& v);
 
 // One JSON object on stdout, nothing else (CLI.md).
 void print_json(const nlohmann::json& j);

@@ -43,41 +43,84 @@ constexpr double kMaxStartDistanceInDiagonals = 10.0;
 constexpr double kMaxSamples = 1e8;
 constexpr double kMaxExpectedCrossings = 1e11;
 
-// Energy error and (optionally) the path, from the walk's samples: the energy bookkeeping
-// of the CLI's SimulateSink, without its CSV and progress.
+// Energy error and the path, from the walk's samples: the rows go to the request's path
+// (keep_path) and to its observer.
 class ReportSink final : public WalkSampleSink {
  public:
-  ReportSink(const WalkSurface& s, SimulatePath* path) : surface_(s), path_(path) {}
+  ReportSink(const WalkSurface& s, SimulatePath* path, SimulateObserver* observer)
+      : surface_(s), path_(path), observer_(observer) {}
 
   void on_sample(const WalkSample& sample) override {
     const WalkState& st = sample.state;
     const double e = surface_.energy(st);
     if (sample.kind == SampleKind::start) {
       energy_initial_ = e;
+      // The scale of the relative energy error: the larger of |E0| and the initial
+      // kinetic energy (never zero: the speed is positive), so a potential offset that
+      // makes E0 ~ 0 does not blow the ratio up.
       scale_ = std::max(std::abs(e), 0.5 * surface_.disk().mass * std::norm(st.velocity));
     }
     max_rel_error_ = std::max(max_rel_error_, std::abs(e - energy_initial_) / scale_);
-    if (path_) {
-      path_->t.push_back(st.t);
-      path_->position.push_back(surface_.position_3d(st));
-      path_->face.push_back(st.face);
-      path_->velocity.push_back(surface_.velocity_3d(st));
-      path_->psi.push_back(st.psi);
-      path_->energy.push_back(e);
+    if (path_ || observer_) {
+      const SimulateRow row{st.t, surface_.position_3d(st), st.face, surface_.velocity_3d(st), st.psi, e};
+      if (path_) append(*path_, row);
+      if (observer_) observer_->row(row, sample.kind);
     }
   }
   double energy_initial() const { return energy_initial_; }
   double max_relative_energy_error() const { return max_rel_error_; }
 
+  static void append(SimulatePath& p, const SimulateRow& row) {
+    p.t.push_back(row.t);
+    p.position.push_back(row.position);
+    p.face.push_back(row.face);
+    p.velocity.push_back(row.velocity);
+    p.psi.push_back(row.psi);
+    p.energy.push_back(row.energy);
+  }
+
  private:
   const WalkSurface& surface_;
   SimulatePath* path_;
+  SimulateObserver* observer_;
   double energy_initial_ = 0, scale_ = 1, max_rel_error_ = 0;
 };
+
+// The JSON of simulate (CLI.md), mesh walk and smooth walk.
+std::string simulate_json(const SimulateSummary& s) {
+  json j = {
+      {"final",
+       {{"t", s.t}, {"position", to_json(s.position)}, {"velocity", to_json(s.velocity)}, {"face", s.face},
+        {"psi", s.psi}}},
+      {"crossings", s.crossings},
+      {"vertex_events", s.vertex_events},
+      {"boundary_events", s.boundary_events},
+      {"stop_reason", s.stop_reason},
+      {"energy_initial", s.energy_initial},
+      {"energy_final", s.energy_final},
+      {"max_relative_energy_error", s.max_relative_energy_error},
+      {"start", {{"face", s.start_face}, {"position", to_json(s.start_position)},
+                 {"velocity", to_json(s.start_velocity)}, {"distance_to_mesh", s.distance_to_mesh}}},
+      {"holonomy", s.holonomy},
+      {"speed_initial", s.speed_initial},
+      {"speed_final", s.speed_final},
+      {"field", s.field},
+      {"geometry", s.smooth ? "smooth" : "mesh"},
+      {"boundary", s.boundary},
+  };
+  if (s.smooth) {
+    j["jet_degree"] = s.jet_degree;
+    j["jet_fallbacks"] = s.jet_fallbacks;
+    j["steps"] = s.steps;
+  }
+  return j.dump();
+}
 
 SimulateReport simulate_smooth(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   const MeshInfo info = mesh_info(mesh);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
+  // A path of more than 1e5 bounding-box diagonals is refused (the smooth integrator runs
+  // at ~1e4-1e5 steps per second on S_h: about a minute per 1e3 diagonals).
   const double path = *a.time * std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
   if (!(path <= 1e5 * diagonal))
     throw InputError("--time " + short_number(*a.time) + " is a path of " + short_number(path / diagonal) +
@@ -96,56 +139,46 @@ SimulateReport simulate_smooth(const HalfedgeMesh& mesh, const SimulateRequest& 
   o.axial_inertia = a.axial_inertia;
   o.gravity = a.gravity;
   o.time = *a.time;
-  o.sample_dt = a.sample_dt ? *a.sample_dt : (a.keep_path ? *a.time / 1000 : 0.0);
+  const bool wants_path = a.keep_path || (a.observer && a.observer->wants_path());
+  o.sample_dt = a.sample_dt ? *a.sample_dt : (wants_path ? *a.time / 1000 : 0.0);
   const SmoothWalkResult r = walk_smooth(surface, a.position, a.velocity, o);
   SimulateReport out;
-  if (a.keep_path) {
-    SimulatePath& p = out.path;
-    for (const SmoothWalkSample& s : r.samples) {
-      p.t.push_back(s.t);
-      p.position.push_back(s.position);
-      p.face.push_back(s.face);
-      p.velocity.push_back(s.velocity);
-      p.psi.push_back(s.psi);
-      p.energy.push_back(s.energy);
-    }
+  if (a.observer) a.observer->begin(nullptr);
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const SmoothWalkSample& s = r.samples[k];
+    const SimulateRow row{s.t, s.position, s.face, s.velocity, s.psi, s.energy};
+    if (a.keep_path) ReportSink::append(out.path, row);
+    if (a.observer)
+      a.observer->row(row, k == 0 ? SampleKind::start : k + 1 == r.samples.size() ? SampleKind::end : SampleKind::interval);
   }
+  if (a.observer) a.observer->end();
   const SmoothWalkSample& s0 = r.samples.front();
   const SmoothWalkSample& f = r.samples.back();
-  const json j = {
-      {"final",
-       {{"t", f.t}, {"position", to_json(f.position)}, {"velocity", to_json(f.velocity)}, {"face", f.face},
-        {"psi", f.psi}}},
-      {"crossings", r.crossings},
-      {"vertex_events", 0},
-      {"boundary_events", r.boundary_events},
-      {"stop_reason", r.stop_reason},
-      {"energy_initial", r.energy_initial},
-      {"energy_final", r.energy_final},
-      {"max_relative_energy_error", r.max_relative_energy_error},
-      {"start", {{"face", s0.face}, {"position", to_json(s0.position)}, {"velocity", to_json(s0.velocity)},
-                 {"distance_to_mesh", norm(near - a.position)}}},
-      {"holonomy", r.holonomy},
-      {"speed_initial", norm(s0.velocity)},
-      {"speed_final", norm(f.velocity)},
-      {"field", "reconstruction"},
-      {"geometry", "smooth"},
-      {"jet_degree", a.jets.degree},
-      {"jet_fallbacks", surface.jets().fallbacks},
-      {"boundary", "stop"},
-      {"steps", r.steps},
-  };
-  out.json = j.dump();
+  SimulateSummary& s = out.summary;
+  s.smooth = true;
+  s.stop_reason = r.stop_reason;
+  s.field = "reconstruction";
+  s.boundary = "stop";
+  s.t = f.t, s.position = f.position, s.velocity = f.velocity, s.face = f.face, s.psi = f.psi;
+  s.holonomy = r.holonomy;
+  s.start_face = s0.face, s.start_position = s0.position, s.start_velocity = s0.velocity;
+  s.distance_to_mesh = norm(near - a.position);
+  s.speed_initial = norm(s0.velocity), s.speed_final = norm(f.velocity);
+  s.crossings = r.crossings, s.vertex_events = 0, s.boundary_events = r.boundary_events;
+  s.energy_initial = r.energy_initial, s.energy_final = r.energy_final;
+  s.max_relative_energy_error = r.max_relative_energy_error;
+  s.steps = r.steps, s.jet_fallbacks = surface.jets().fallbacks, s.jet_degree = a.jets.degree;
+  out.json = simulate_json(s);
   return out;
 }
 
-bool smooth_geometry(const std::string& name) {
+}  // namespace
+
+bool parse_geometry(const std::string& name) {
   if (name == "mesh") return false;
   if (name == "smooth") return true;
   throw UsageError("unknown --geometry '" + name + "' (expected mesh or smooth)");
 }
-
-}  // namespace
 
 std::string info_json(const LoadedMesh& m) {
   const MeshInfo info = mesh_info(m.mesh);
@@ -193,14 +226,29 @@ std::string info_json(const LoadedMesh& m) {
 
 void check_simulate_request(const SimulateRequest& a) {
   // Usage first, then impossible values: the order of gyrogauss simulate.
+  check_simulate_run_length(a);
+  check_simulate_names(a);
+  check_simulate_values(a);
+}
+
+void check_simulate_run_length(const SimulateRequest& a) {
   if (a.time.has_value() == a.crossings.has_value())
     throw UsageError("simulate needs exactly one of --time T or --crossings N");
+}
+
+void check_simulate_names(const SimulateRequest& a) {
   if (!is_finite(a.position)) throw UsageError("--position has a non-finite component");
   if (!is_finite(a.velocity)) throw UsageError("--velocity has a non-finite component");
   if (!is_finite(a.gravity)) throw UsageError("--gravity has a non-finite component");
+  parse_field_model_kind(a.field);
+  parse_boundary_policy(a.boundary);
+  parse_geometry(a.geometry);
+}
+
+void check_simulate_values(const SimulateRequest& a) {
   const FieldModelKind kind = parse_field_model_kind(a.field);
   const BoundaryPolicy boundary = parse_boundary_policy(a.boundary);
-  const bool smooth = smooth_geometry(a.geometry);
+  const bool smooth = parse_geometry(a.geometry);
   if (!a.reference.empty()) parse_surface(a.reference);
   if (kind == FieldModelKind::exact && a.reference.empty())
     throw UsageError("--field exact needs --reference SURFACE (the analytic surface the mesh approximates)");
@@ -219,10 +267,13 @@ void check_simulate_request(const SimulateRequest& a) {
   if (a.sample_dt && !(*a.sample_dt > 0 && std::isfinite(*a.sample_dt)))
     throw InputError("--sample-dt must be positive and finite");
   if (!(norm(a.velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  // Derived scales must be doubles too: the charge-to-mass ratio L/m sets the cyclotron
+  // frequency, m|v|^2 and m|g| the energy.
   if (!std::isfinite(a.spin_momentum / a.mass) || !std::isfinite(a.mass * norm2(a.velocity)) ||
       !std::isfinite(a.mass * norm(a.gravity) * 1e3))
     throw InputError("--mass, --spin-momentum, --velocity and --gravity overflow double precision together "
                      "(L/m, m|v|^2 or m|g| is not finite)");
+  // Output and run length the user could not have meant: more than kMaxSamples rows.
   if (a.sample_dt && a.time && *a.time / *a.sample_dt > kMaxSamples)
     throw InputError("--time / --sample-dt asks for " + short_number(*a.time / *a.sample_dt) +
                      " samples, more than 1e8; choose a larger --sample-dt");
@@ -230,7 +281,7 @@ void check_simulate_request(const SimulateRequest& a) {
 
 SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   check_simulate_request(a);
-  if (smooth_geometry(a.geometry)) return simulate_smooth(mesh, a);
+  if (parse_geometry(a.geometry)) return simulate_smooth(mesh, a);
   const FieldModelKind kind = parse_field_model_kind(a.field);
   const BoundaryPolicy boundary = parse_boundary_policy(a.boundary);
   std::unique_ptr<Surface> reference;
@@ -245,6 +296,11 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   const WalkSurface surface = WalkSurface::build(mesh, field, disk, a.gravity);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
   const MeshPoint near = closest_point_on_mesh(surface.frames(), a.position);
+  // The rule (docs/model.md section 6, "Start"): refuse a start whose distance to its closest point on
+  // the mesh exceeds 10 bounding-box diagonals, naming the distance and the limit. Not a
+  // tighter bound (such as 10% of the diagonal): CLI.md takes "any point near the mesh",
+  // and callers pass points on the analytic surface or its bounding sphere, which can lie
+  // a fair part of a diagonal off a coarse mesh. The vectors are finite here.
   if (near.distance > kMaxStartDistanceInDiagonals * diagonal)
     throw InputError("--position " + a.position_text + " is " + short_number(near.distance) +
                      " from its closest point on the mesh, more than " +
@@ -252,6 +308,8 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
                      short_number(kMaxStartDistanceInDiagonals) + " x " + short_number(diagonal) + " = " +
                      short_number(kMaxStartDistanceInDiagonals * diagonal) + ")");
   const WalkState start = start_state(surface, a.position, a.velocity);
+  // A run of --time T crosses about T * speed / (mean edge) faces; refuse one that would
+  // take hours at millions of crossings per second (use --crossings to ask for it).
   {
     const double vmax_estimate = std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
     const double expected = a.time ? *a.time * vmax_estimate / std::max(info.mean_edge_length, 1e-300) : 0.0;
@@ -262,6 +320,9 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   WalkLimits limits;
   if (a.time) limits.max_time = *a.time;
   if (a.crossings) limits.max_crossings = std::uint64_t(*a.crossings);
+  // Endless-loop guard: a path at the largest speed gravity allows over the mesh crosses
+  // about speed / edge faces per unit time; allow 1e4 times that (orbits around a vertex
+  // down to ~1e-3 of the shortest edge), plus 1e7.
   const double vmax = std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
   limits.crossing_cap_base = 1e7;
   limits.crossing_cap_per_time = 1e4 * vmax / std::max(info.min_edge_length, 1e-300);
@@ -270,33 +331,24 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   if (a.sample_dt) options.sample_dt = *a.sample_dt;
 
   SimulateReport out;
-  ReportSink sink(surface, a.keep_path ? &out.path : nullptr);
+  ReportSink sink(surface, a.keep_path ? &out.path : nullptr, a.observer);
+  if (a.observer) a.observer->begin(&limits);
   const WalkResult r = walk(surface, start, limits, options, &sink);
+  if (a.observer) a.observer->end();
   const WalkState& f = r.final;
-  const json j = {
-      {"final",
-       {{"t", f.t},
-        {"position", to_json(surface.position_3d(f))},
-        {"velocity", to_json(surface.velocity_3d(f))},
-        {"face", f.face},
-        {"psi", f.psi}}},
-      {"crossings", r.crossings},
-      {"vertex_events", r.vertex_events},
-      {"boundary_events", r.boundary_events},
-      {"stop_reason", to_string(r.stop_reason)},
-      {"energy_initial", sink.energy_initial()},
-      {"energy_final", surface.energy(f)},
-      {"max_relative_energy_error", sink.max_relative_energy_error()},
-      {"start", {{"face", start.face}, {"position", to_json(surface.position_3d(start))},
-                 {"velocity", to_json(surface.velocity_3d(start))}, {"distance_to_mesh", near.distance}}},
-      {"holonomy", f.holonomy},
-      {"speed_initial", std::abs(start.velocity)},
-      {"speed_final", std::abs(f.velocity)},
-      {"field", to_string(kind)},
-      {"geometry", "mesh"},
-      {"boundary", to_string(boundary)},
-  };
-  out.json = j.dump();
+  SimulateSummary& s = out.summary;
+  s.stop_reason = to_string(r.stop_reason);
+  s.field = to_string(kind);
+  s.boundary = to_string(boundary);
+  s.t = f.t, s.position = surface.position_3d(f), s.velocity = surface.velocity_3d(f), s.face = f.face;
+  s.psi = f.psi, s.holonomy = f.holonomy;
+  s.start_face = start.face, s.start_position = surface.position_3d(start);
+  s.start_velocity = surface.velocity_3d(start), s.distance_to_mesh = near.distance;
+  s.speed_initial = std::abs(start.velocity), s.speed_final = std::abs(f.velocity);
+  s.crossings = r.crossings, s.vertex_events = r.vertex_events, s.boundary_events = r.boundary_events;
+  s.energy_initial = sink.energy_initial(), s.energy_final = surface.energy(f);
+  s.max_relative_energy_error = sink.max_relative_energy_error();
+  out.json = simulate_json(s);
   return out;
 }
 

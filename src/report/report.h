@@ -8,8 +8,8 @@
 //
 // simulate() is the whole mesh / smooth walk of `gyrogauss simulate` after the mesh is
 // loaded, with the same checks and messages, and optionally the path as flat arrays (the
-// rows of the CLI's trajectory CSV). The CLI's own simulate keeps its streaming CSV and
-// progress sink; tests/python checks that both give the same JSON.
+// rows of the CLI's trajectory CSV). The CLI runs its simulate through it too, streaming
+// the rows to its CSV / VTK / PLY writer and progress line through a SimulateObserver.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/vec.h"
+#include "dynamics/walk.h"
 #include "mesh/load.h"
 #include "reconstruction/jets.h"
 #include "studies/compare.h"
@@ -30,7 +31,37 @@ namespace gg::report {
 // `gyrogauss info --json` of a loaded mesh (topology, checks, what loading did).
 std::string info_json(const LoadedMesh& m);
 
+// --geometry mesh|smooth of simulate, converge and top: true for smooth (the reconstructed
+// surface), UsageError otherwise.
+bool parse_geometry(const std::string& name);
+
 // --- simulate --------------------------------------------------------------------------
+// One row of the path (the CLI's trajectory CSV: t,x,y,z,face,vx,vy,vz,psi,energy).
+struct SimulateRow {
+  double t;
+  Vec3 position;
+  Index face;
+  Vec3 velocity;
+  double psi, energy;
+};
+
+// Receives the path while simulate() runs (the CLI writes its CSV and shows its progress
+// from it); simulate() never stores these rows.
+class SimulateObserver {
+ public:
+  virtual ~SimulateObserver() = default;
+  // true: the smooth walk samples its path at T/1000 when no sample_dt is given.
+  virtual bool wants_path() const = 0;
+  // Before the first row. The mesh walk: after the start is found and the run's length
+  // accepted, with its limits; the smooth walk: after the walk, with limits null.
+  virtual void begin(const WalkLimits* limits) = 0;
+  // Every row, in order; `kind` is the mesh walk's sample kind (SampleKind::interval for the
+  // smooth walk's samples but its first and last, which are start and end).
+  virtual void row(const SimulateRow& row, SampleKind kind) = 0;
+  // After the last row, before the report is built.
+  virtual void end() = 0;
+};
+
 struct SimulateRequest {
   Vec3 position, velocity, gravity{};
   // How the caller wrote the position, for messages ("--position X,Y,Z is ... from ...").
@@ -47,6 +78,7 @@ struct SimulateRequest {
   // Record the path (start, every crossing, every sample, end; for the smooth walk the
   // samples at sample_dt, T/1000 by default). false: only the JSON.
   bool keep_path = false;
+  SimulateObserver* observer = nullptr;  // not owned; may be null
 };
 
 // The path as the CLI's trajectory CSV has it, one entry per row: t,x,y,z,face,vx,vy,vz,psi,energy.
@@ -58,14 +90,40 @@ struct SimulatePath {
   std::vector<double> psi, energy;
 };
 
+// The report's numbers (the JSON is made of these; the CLI's text output prints some).
+struct SimulateSummary {
+  bool smooth = false;  // --geometry smooth
+  std::string stop_reason, field, boundary;
+  double t = 0;  // the end
+  Vec3 position, velocity;
+  Index face = kInvalidIndex;
+  double psi = 0, holonomy = 0;
+  Index start_face = kInvalidIndex;
+  Vec3 start_position, start_velocity;
+  double distance_to_mesh = 0, speed_initial = 0, speed_final = 0;
+  unsigned long long crossings = 0, vertex_events = 0, boundary_events = 0;
+  double energy_initial = 0, energy_final = 0, max_relative_energy_error = 0;
+  // The smooth walk's: integrator steps, jet degree, jets that fell back to a lower degree.
+  long long steps = 0, jet_fallbacks = 0;
+  int jet_degree = 0;
+};
+
 struct SimulateReport {
   std::string json;
+  SimulateSummary summary;
   SimulatePath path;
 };
 
 // The checks of `gyrogauss simulate` that need no mesh: UsageError for contradictory
 // options or unknown names, InputError for impossible values (same messages as the CLI).
+// check_simulate_request is the three stages in a row; a caller that parses its own text
+// between them (the CLI reads --position, --velocity and --gravity after the first and
+// its jet options after the second) calls them one by one, so that the first of several
+// problems is named in the same order everywhere.
 void check_simulate_request(const SimulateRequest& request);
+void check_simulate_run_length(const SimulateRequest& request);  // exactly one of time, crossings
+void check_simulate_names(const SimulateRequest& request);       // vectors finite, field, boundary, geometry
+void check_simulate_values(const SimulateRequest& request);      // reference, combinations, values
 
 // check_simulate_request, then the walk on `mesh` (InputError for a start too far from the
 // mesh, a run of impossible length, ...), and the report.
