@@ -5,7 +5,6 @@
 
 #include "cli/command.h"
 #include "cli/common.h"
-#include "io/huge_pages.h"
 #include "mesh/mesh_info.h"
 #include "report/report.h"
 
@@ -57,7 +56,6 @@ void add_info(CLI::App& app, Runner& run) {
   sub->add_flag("--json", args->json, "One JSON object on stdout");
   sub->callback([args, &run] {
     run = [args] {
-      keep_freed_memory_for_reuse();  // the load's temporaries reused, not re-zeroed
       const LoadedMesh m = load_mesh_args(args->mesh);
       const MeshInfo info = mesh_info(m.mesh);
       if (args->json)

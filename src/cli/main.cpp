@@ -8,6 +8,7 @@
 
 #include "cli/command.h"
 #include "core/error.h"
+#include "io/huge_pages.h"
 
 namespace gg::cli {
 namespace {
@@ -55,6 +56,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!run) return 2;
+  // Every command: freed blocks below 32 MB stay in the heap for the next allocation
+  // instead of going back to the kernel to be zeroed again (io/huge_pages.h; the program
+  // only, never the library). simulate on 1.31M faces: CPU 3-9% less, peak 4 MB lower (docs/performance.md).
+  keep_freed_memory_for_reuse();
   try {
     return run();
   } catch (const InputError& e) {
