@@ -824,9 +824,7 @@ py::dict converge(const std::string& surface, int levels, std::optional<int> sta
   ConvergeOptions o;
   o.quantity = parse_converge_quantity(quantity);
   o.fields = parse_field_list(field, !mesh_file);
-  if (geometry != "mesh" && geometry != "smooth")
-    throw UsageError("unknown --geometry '" + geometry + "' (expected mesh or smooth)");
-  o.smooth_geometry = geometry == "smooth";
+  o.smooth_geometry = report::parse_geometry(geometry);
   o.jets = jet_options(jet_degree, jet_rings, jet_fitter);
   if (o.smooth_geometry && field != "face")
     throw UsageError("--geometry smooth studies the reconstruction itself: --field is for the mesh geometry");
@@ -868,9 +866,7 @@ py::dict top(double I1, double I3, double mass, double length, double gravity, d
   o.time = time;
   o.resolution = resolution;
   o.field = parse_field_model_kind(field);
-  if (geometry != "mesh" && geometry != "smooth")
-    throw UsageError("unknown --geometry '" + geometry + "' (expected mesh or smooth)");
-  o.smooth_geometry = geometry == "smooth";
+  o.smooth_geometry = report::parse_geometry(geometry);
   o.jets = jet_options(jet_degree, jet_rings, jet_fitter);
   if (o.smooth_geometry && field != "face")
     throw UsageError("--geometry smooth feels the reconstructed surface's own K: --field is for the mesh walk");
