@@ -7,47 +7,13 @@
 #include "core/error.h"
 #include "geometry/compensated_sum.h"
 #include "geometry/face_geometry.h"
+#include "geometry/vertex_angle_accumulator.h"
 #include "mesh/mesh_info.h"
 #include "surfaces/surface.h"
 
 namespace gg {
 
 namespace {
-
-// 2 pi and pi as double-double (hi + lo), so that 2 pi m - a keeps its last bits.
-constexpr double kTwoPiHi = 6.283185307179586232;   // nearest double to 2 pi
-constexpr double kTwoPiLo = 2.4492935982947064e-16;  // 2 pi - kTwoPiHi
-constexpr double kPiHi = 3.141592653589793116;
-constexpr double kPiLo = 1.2246467991473532e-16;
-
-// Per-vertex accumulators of the face-wise pass, packed so that a corner touches one
-// cache line: the running product re + i im of the vertex's corner rotations, its
-// winding number, and the barycentric area. The angle sum is
-// 2 pi * (winding + [im < 0]) + atan2(im, re) (docs/model.md section 9): each factor turns
-// counter-clockwise by the corner angle in [0, pi], so im going from < 0 to >= 0 is a
-// crossing of the positive real axis, one full turn.
-struct VertexAccumulator {
-  double re = 1, im = 0, area = 0;
-  int winding = 0;
-
-  // Multiplies by the corner's (d + i c), unnormalised (its argument is what counts).
-  void multiply(double zr, double zi) {
-    double nr = re * zr - im * zi;
-    double ni = re * zi + im * zr;
-    winding += int(im < 0.0) & int(ni >= 0.0);
-    // Keep |product| in [2^-100, 2^100] by exact power-of-two rescaling (the argument is
-    // untouched), so that a factor of any size a mesh can have (|a||b| within ~1e+-150,
-    // beyond which |n_f|^2 itself over- or underflows) cannot push it out of range.
-    const double mag = std::abs(nr) + std::abs(ni);
-    if (!(mag >= 0x1p-100 && mag <= 0x1p100) && mag > 0 && mag < HUGE_VAL) [[unlikely]] {
-      const int e = std::ilogb(mag);
-      nr = std::ldexp(nr, -e);
-      ni = std::ldexp(ni, -e);
-    }
-    re = nr;
-    im = ni;
-  }
-};
 
 // Multiplies the three corner rotations d_i + i c (c = |n_f|, the same sine part for the
 // three corners, docs/model.md section 9) of one face into its vertices' products and adds
@@ -132,22 +98,10 @@ void compute_angle_defect_and_area(const HalfedgeMesh& mesh, AngleDefectAndArea&
       out.angle_sum[v] = out.angle_defect[v] = out.boundary_turning[v] = 0;
       continue;
     }
-    // + 0.0 turns a -0 imaginary part (a corner of exactly pi, e.g. 1 * (-1 + 0i))
-    // into +0, as the winding count already treats it; atan2 would otherwise say -pi.
-    const double a = std::atan2(z.im + 0.0, z.re);
-    const double m = double(z.winding + int(z.im < 0.0));
-    out.angle_sum[v] = (kTwoPiHi * m + a) + kTwoPiLo * m;
-    if (out.boundary[v]) {
-      // kappa = pi - 2 pi m - a
-      const double k = 1.0 - 2.0 * m;
-      out.boundary_turning[v] = (kPiHi * k - a) + kPiLo * k;
-      out.angle_defect[v] = 0;
-    } else {
-      // Theta = 2 pi (1 - m) - a: for a nearly flat vertex m = 1 and Theta = -a exactly.
-      const double k = 1.0 - m;
-      out.angle_defect[v] = (kTwoPiHi * k - a) + kTwoPiLo * k;
-      out.boundary_turning[v] = 0;
-    }
+    const VertexAngles r = finish_vertex_angles(z, out.boundary[v] != 0);
+    out.angle_sum[v] = r.angle_sum;
+    out.angle_defect[v] = r.angle_defect;
+    out.boundary_turning[v] = r.boundary_turning;
   }
 }
 

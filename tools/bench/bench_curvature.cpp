@@ -24,6 +24,7 @@
 
 #include "geometry/curvature.h"
 #include "geometry/face_geometry.h"
+#include "geometry/vertex_angle_accumulator.h"
 #include "mesh/halfedge_mesh.h"
 #include "surfaces/surface.h"
 
@@ -57,11 +58,6 @@ void BM_CurvatureFacewise(benchmark::State& state) {
   set_counters(state);
 }
 
-constexpr double kTwoPiHi = 6.283185307179586232;
-constexpr double kTwoPiLo = 2.4492935982947064e-16;
-constexpr double kPiHi = 3.141592653589793116;
-constexpr double kPiLo = 1.2246467991473532e-16;
-
 // A variant of the library kernel tried for issue 16 and kept here as a measured
 // negative result: the face pass in blocks of 256 faces as structure of arrays (gather
 // the corners' positions, then a branch-free loop that GCC vectorises with SSE2, blends
@@ -71,23 +67,7 @@ constexpr double kPiLo = 1.2246467991473532e-16;
 // in the same order per face), but not faster: the gather into the block and the reload
 // cost what the vector arithmetic saves; the pass is bound by the scattered reads of
 // positions and accumulators, and the per-vertex atan2, not by the face arithmetic.
-struct PrevAccumulator {
-  double re = 1, im = 0, area = 0;
-  int winding = 0;
-  void multiply(double zr, double zi) {
-    double nr = re * zr - im * zi;
-    double ni = re * zi + im * zr;
-    winding += int(im < 0.0) & int(ni >= 0.0);
-    const double mag = std::abs(nr) + std::abs(ni);
-    if (!(mag >= 0x1p-100 && mag <= 0x1p100) && mag > 0 && mag < HUGE_VAL) [[unlikely]] {
-      const int e = std::ilogb(mag);
-      nr = std::ldexp(nr, -e);
-      ni = std::ldexp(ni, -e);
-    }
-    re = nr;
-    im = ni;
-  }
-};
+using PrevAccumulator = gg::VertexAccumulator;  // the library's own (geometry/vertex_angle_accumulator.h)
 
 constexpr gg::Index kBlock = 256;
 
@@ -203,18 +183,10 @@ void BM_BlockedSoaFacePass(benchmark::State& state) {
         out.angle_sum[v] = out.angle_defect[v] = out.boundary_turning[v] = 0;
         continue;
       }
-      const double a = std::atan2(z.im + 0.0, z.re);
-      const double w = double(z.winding + int(z.im < 0.0));
-      out.angle_sum[v] = (kTwoPiHi * w + a) + kTwoPiLo * w;
-      if (out.boundary[v]) {
-        const double k = 1.0 - 2.0 * w;
-        out.boundary_turning[v] = (kPiHi * k - a) + kPiLo * k;
-        out.angle_defect[v] = 0;
-      } else {
-        const double k = 1.0 - w;
-        out.angle_defect[v] = (kTwoPiHi * k - a) + kTwoPiLo * k;
-        out.boundary_turning[v] = 0;
-      }
+      const gg::VertexAngles r = gg::finish_vertex_angles(z, out.boundary[v] != 0);
+      out.angle_sum[v] = r.angle_sum;
+      out.angle_defect[v] = r.angle_defect;
+      out.boundary_turning[v] = r.boundary_turning;
     }
     benchmark::DoNotOptimize(out.angle_defect.data());
     benchmark::ClobberMemory();
