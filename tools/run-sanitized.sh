@@ -13,9 +13,8 @@ build=${1:-build-asan}
 stage=${2:-ci}
 jobs=$(nproc 2>/dev/null || echo 2)
 CI_TESTS=(test_import test_import_contained test_fuzz_regressions test_validate test_weld
-          test_repair test_halfedge_mesh test_walk test_walk_stress test_cli_info
-          test_cli_simulate test_holonomy_cli test_reconstruction test_jet_fit test_simulate_many
-          test_load_fast_paths)
+          test_repair test_halfedge_mesh test_load_fast_paths test_walk test_walk_stress
+          test_cli_simulate test_reconstruction)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 

@@ -8,7 +8,11 @@ cd "$(dirname "$0")/.."
 bash tools/setup.sh
 build=${BUILD_DIR:-build}
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+# CI (CI=true) skips building the benchmarks to stay inside its 20 minutes on 2 cores
+# (docs/robustness.md, "Rerunning the checks"); a plain run builds them.
+bench=ON
+if [[ ${CI:-} == true ]]; then bench=OFF; fi
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DGG_BUILD_BENCHMARKS=$bench
 cmake --build "$build" -j"$jobs"
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
 
