@@ -4,7 +4,8 @@
 # the same browser the tests use, so the pictures are what anyone gets:
 #   view-torus.png  the disk on a torus, K colour (outer ring warm, inner cool) and its path
 #   view-top.png    Lagrange's top: the disk's walk on the 81,920-face icosphere (top --html)
-#   view-mesh.png   a path on spot.obj (../shared/meshes; a bundled mesh where there is none)
+#   view-mesh.png   a path on bunny.ply or spot.obj of the test meshes (GG_TEST_MESHES, default
+#                   the shared/meshes folder beside the clone; a bundled mesh where there is none)
 # Usage: tools/make-pictures.sh [BUILD_DIR]   (default build; builds gyrogauss there)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,16 +44,17 @@ shoot "$work/top.html" "t=1.2&view=0.72,0.2,0.69&up=0,0,1&zoom=1.6" docs/images/
 # 3. A path on a real mesh: the Stanford bunny (y up, facing +z), else spot.obj, else the
 #    bundled ellipsoid; the start in front of the mesh (simulate takes its closest point).
 query="view=0.35,0.6,1&up=0,1,0&zoom=1.15"
-if [[ -f ../shared/meshes/bunny.ply ]]; then
-  mesh=../shared/meshes/bunny.ply
+test_meshes=${GG_TEST_MESHES:-$(cd .. && pwd)/shared/meshes}
+if [[ -f $test_meshes/bunny.ply ]]; then
+  mesh=$test_meshes/bunny.ply
   opts="--position 0.04,0.21,0.16 --velocity 0.05,-0.02,0 --mass 1 --spin-momentum 0.00002 --axial-inertia 0.000002 --time 2.5 --sample-dt 0.002"
   query="t=0.5&$query"
-elif [[ -f ../shared/meshes/spot.obj ]]; then
-  mesh=../shared/meshes/spot.obj
+elif [[ -f $test_meshes/spot.obj ]]; then
+  mesh=$test_meshes/spot.obj
   opts="--position 0.7,0.2,0.25 --velocity 0,0.3,0.1 --mass 1 --spin-momentum 0.6 --axial-inertia 0.1 --time 8 --sample-dt 0.005"
   query="t=1.5&view=1,0.35,0.6&up=0,1,0&zoom=1.05"
 else
-  echo "make-pictures: no ../shared/meshes (bunny.ply, spot.obj); the bundled meshes/ellipsoid.obj stands in"
+  echo "make-pictures: no bunny.ply or spot.obj in $test_meshes; the bundled meshes/ellipsoid.obj stands in"
   mesh=meshes/ellipsoid.obj
   opts="--position 1.2,0,0.3 --velocity 0,0.3,0.1 --mass 1 --spin-momentum 0.6 --axial-inertia 0.1 --time 8 --sample-dt 0.005"
   query="t=1.5&view=1,0.35,0.6&up=0,0,1"
