@@ -196,20 +196,26 @@ def test_bunny_ten_thousand_disks():
 
 
 def test_the_gil_is_released_during_a_walk():
-    """Python code runs while a walk is inside the library (not a timing test: it counts
-    the main thread's turns between the worker's entry into the call and its return; with
-    the GIL held there would be none or one or two)."""
+    """Python code runs while a walk is inside the library. Not a timing bound: it counts the
+    main thread's turns (1 ms sleeps) while a worker thread is in the call, per second of
+    the call. With the GIL released the main thread runs all along (hundreds of turns per
+    second); a C call that keeps the GIL lets it in only at the call's edges (a few turns,
+    however long the call), so its rate is far lower. Measured: ~900/s for the walk, under
+    60/s for the control, in a loaded 2-core chroot too."""
     import threading
     import time
 
     import re
 
-    def turns_during(call):
+    def turns_per_second(call):
         started, done = threading.Event(), threading.Event()
+        span = []
 
         def work():
             started.set()
+            t0 = time.perf_counter()
             call()
+            span.append(time.perf_counter() - t0)
             done.set()
 
         t = threading.Thread(target=work)
@@ -220,10 +226,12 @@ def test_the_gil_is_released_during_a_walk():
             turns += 1
             time.sleep(0.001)
         t.join()
-        return turns
+        return turns, turns / span[0]
 
     m = gg.generate("sphere:R=1", 5)
-    assert turns_during(lambda: gg.simulate(m, [1, 0, 0], [0, 1, 0], 1.0, 1.0, crossings=400000, path=False)) >= 20
-    # The method's control: a C call that keeps the GIL (the re engine backtracking for
-    # ~0.2 s) lets the main thread in at most a couple of times.
-    assert turns_during(lambda: re.fullmatch(r"(a+)+b", "a" * 22)) <= 3
+    walk_turns, walk_rate = turns_per_second(
+        lambda: gg.simulate(m, [1, 0, 0], [0, 1, 0], 1.0, 1.0, crossings=3000000, path=False))
+    # The method's control: the re engine backtracking (~0.4 s) keeps the GIL.
+    _, control_rate = turns_per_second(lambda: re.fullmatch(r"(a+)+b", "a" * 23))
+    assert walk_turns >= 20
+    assert walk_rate > 5 * control_rate, (walk_rate, control_rate)
