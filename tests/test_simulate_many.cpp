@@ -6,8 +6,10 @@
 //   - simulate_many against a loop of single walk() calls from start_state (the scan), bit
 //     for bit, field by field, on several meshes and field models, with and without gravity
 //     and boundaries;
-//   - the same bits for 1, 2, 3 and 8 threads, and a permuted input giving the permuted
-//     output (the input order is kept);
+//   - the same bits for 1, 2, 3 and 8 threads (and interleave widths), and a permuted input
+//     giving the permuted output (the input order is kept);
+//   - walk_many (several walks interleaved in one thread) against walk() alone, bit for
+//     bit, for interleave widths 1 to 1000, with bad starts among good ones;
 //   - bad starts (NaN, infinite, zero velocity, velocity normal to the face, NaN psi0) refused
 //     naming the first bad index, or reported per disk with the others unchanged.
 #include <gtest/gtest.h>
@@ -21,6 +23,7 @@
 #include <memory>
 #include <numeric>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -307,8 +310,8 @@ TEST(SimulateMany, SameBitsForAnyThreadCountAndInputOrderKept) {
     const std::vector<DiskResult> one =
         simulate_many(S, loc, s.positions, s.velocities, k.limits, k.options, {.threads = 1}, s.psi0);
     for (int threads : {2, 3, 8, 0}) {
-      const std::vector<DiskResult> r =
-          simulate_many(S, loc, s.positions, s.velocities, k.limits, k.options, {.threads = threads}, s.psi0);
+      const std::vector<DiskResult> r = simulate_many(S, loc, s.positions, s.velocities, k.limits, k.options,
+                                                      {.threads = threads, .interleave = threads + 1}, s.psi0);
       ASSERT_EQ(r.size(), one.size());
       for (std::size_t i = 0; i < r.size(); ++i)
         expect_same(r[i], one[i], std::to_string(threads) + " threads, disk " + std::to_string(i));
@@ -409,6 +412,121 @@ TEST(SimulateMany, BadStartsRefusedOrReported) {
       start_states(S, MeshLocator::build(sc.mesh), b.positions, b.velocities, {.bad_starts = BadStarts::report}, b.psi0);
   for (const Bad& x : bads) EXPECT_EQ(ls.states[x.index].face, kInvalidIndex);
   EXPECT_TRUE(ls.errors[0].empty());
+}
+
+// ---- walk_many: the interleaved walks behind simulate_many -----------------------------
+
+void expect_same(const WalkResult& a, const WalkResult& b, const std::string& what) {
+  EXPECT_EQ(a.final.face, b.final.face) << what;
+  EXPECT_TRUE(same_bits(a.final.position, b.final.position)) << what;
+  EXPECT_TRUE(same_bits(a.final.velocity, b.final.velocity)) << what;
+  EXPECT_TRUE(same_bits(a.final.psi, b.final.psi)) << what;
+  EXPECT_TRUE(same_bits(a.final.holonomy, b.final.holonomy)) << what;
+  EXPECT_TRUE(same_bits(a.final.t, b.final.t)) << what;
+  EXPECT_EQ(a.crossings, b.crossings) << what;
+  EXPECT_EQ(a.vertex_events, b.vertex_events) << what;
+  EXPECT_EQ(a.boundary_events, b.boundary_events) << what;
+  EXPECT_EQ(a.stop_reason, b.stop_reason) << what;
+}
+
+std::vector<WalkState> start_states_by_scan(const WalkSurface& S, const Starts& s) {
+  std::vector<WalkState> out;
+  for (std::size_t i = 0; i < s.positions.size(); ++i)
+    out.push_back(start_state(S, s.positions[i], s.velocities[i], s.psi0[i]));
+  return out;
+}
+
+// Every interleave width gives every walk's result bit for bit as walk() alone, on every
+// case (field models, gravity, stop and reflect boundaries, starts on vertices), with
+// walks of very different lengths ending and their lanes refilled at different times.
+TEST(WalkMany, EqualsSingleWalksForEveryInterleave) {
+  for (const Case& k : cases()) {
+    SCOPED_TRACE(k.scene->name);
+    const WalkSurface& S = k.scene->surface;
+    const std::vector<WalkState> st = start_states_by_scan(S, random_starts(k.scene->mesh, k.disks, 3));
+    std::vector<WalkResult> ref;
+    for (const WalkState& x : st) ref.push_back(walk(S, x, k.limits, k.options));
+    std::uint64_t stops_early = 0;
+    for (const WalkResult& r : ref) stops_early += r.stop_reason != StopReason::time_limit;
+    for (int interleave : {1, 2, 3, 8, 64, 1000}) {
+      std::vector<WalkResult> out(st.size());
+      std::vector<std::exception_ptr> err(st.size());
+      walk_many(S, st, k.limits, k.options, out, err, interleave);
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        ASSERT_FALSE(err[i]) << "interleave " << interleave << ", disk " << i;
+        expect_same(out[i], ref[i], "interleave " + std::to_string(interleave) + ", disk " + std::to_string(i));
+      }
+    }
+    if (k.options.boundary == BoundaryPolicy::stop && k.scene->name.find("saddle") != std::string::npos)
+      EXPECT_GT(stops_early, 0u);  // some lanes end early and are refilled
+  }
+}
+
+// A start walk() refuses, in the middle of good ones: its exception (the same message as
+// walk()'s) in its error slot, its result untouched, every other walk unchanged; limits
+// that end a walk at once (no crossing allowed, zero time) handled per start.
+TEST(WalkMany, ErrorsStayWithTheirStart) {
+  Scene sc("torus", generated("torus:a=1,b=0.4", 16, true, 9), FieldModelKind::face, {1, 2, 1});
+  const WalkSurface& S = sc.surface;
+  std::vector<WalkState> st = start_states_by_scan(S, random_starts(sc.mesh, 30, 5));
+  const Index nf = sc.mesh.num_faces();
+  st[0].face = nf;                          // out of range
+  st[7].velocity = {0.0, 0.0};              // zero velocity
+  st[8].velocity = {kNaN, 1.0};             // not finite
+  st[29].face = nf + 5;                     // the last one
+  WalkLimits lim;
+  lim.max_time = 5;
+  const std::set<std::size_t> bad{0, 7, 8, 29};
+  for (int interleave : {1, 4, 8}) {
+    std::vector<WalkResult> out(st.size());
+    for (WalkResult& r : out) r.crossings = 12345;  // sentinel: untouched on error
+    std::vector<std::exception_ptr> err(st.size());
+    walk_many(S, st, lim, {}, out, err, interleave);
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      SCOPED_TRACE("interleave " + std::to_string(interleave) + ", start " + std::to_string(i));
+      if (bad.count(i)) {
+        ASSERT_TRUE(err[i]);
+        std::string expected;
+        try {
+          walk(S, st[i], lim, {});
+        } catch (const InputError& e) {
+          expected = e.what();
+        }
+        ASSERT_FALSE(expected.empty());
+        try {
+          std::rethrow_exception(err[i]);
+        } catch (const InputError& e) {
+          EXPECT_EQ(std::string(e.what()), expected);
+        }
+        EXPECT_EQ(out[i].crossings, 12345u);
+        continue;
+      }
+      ASSERT_FALSE(err[i]);
+      expect_same(out[i], walk(S, st[i], lim, {}), "good start");
+    }
+  }
+  // Walks that end before their first face: no crossing allowed, or no time.
+  std::vector<WalkState> good(st.begin() + 1, st.begin() + 7);
+  for (WalkLimits l : {WalkLimits{.max_crossings = 0}, WalkLimits{.max_time = 0}}) {
+    std::vector<WalkResult> out(good.size());
+    std::vector<std::exception_ptr> err(good.size());
+    walk_many(S, good, l, {}, out, err, 4);
+    for (std::size_t i = 0; i < good.size(); ++i) {
+      ASSERT_FALSE(err[i]);
+      expect_same(out[i], walk(S, good[i], l, {}), "ends at once");
+    }
+  }
+}
+
+TEST(WalkMany, RefusesBadCalls) {
+  Scene sc("sphere", HalfedgeMesh::build(unit_icosphere(2)), FieldModelKind::face, {1, 1, 1});
+  const std::vector<WalkState> st = start_states_by_scan(sc.surface, random_starts(sc.mesh, 3, 1));
+  std::vector<WalkResult> out(3), short_out(2);
+  std::vector<std::exception_ptr> err(3), short_err(1);
+  EXPECT_THROW(walk_many(sc.surface, st, {}, {}, short_out, err), InputError);
+  EXPECT_THROW(walk_many(sc.surface, st, {}, {}, out, short_err), InputError);
+  EXPECT_THROW(walk_many(sc.surface, st, {}, {}, out, err, 0), InputError);
+  walk_many(sc.surface, {}, {}, {}, {}, {});  // nothing to walk
 }
 
 TEST(SimulateMany, RefusesBadCalls) {

@@ -107,39 +107,64 @@ std::vector<DiskResult> simulate_many(const WalkSurface& surface, const MeshLoca
   // Per disk: an exception from its walk, to be rethrown (the lowest index first) under
   // BadStarts::refuse. InputError keeps its type; anything else is a runtime_error.
   std::vector<char> input_error(n, 0);
-  for_each_index(n, threads, [&](std::size_t i) {
+  std::vector<std::size_t> valid;  // the disks that walk
+  valid.reserve(n);
+  const Vec3 nan3{kNaN, kNaN, kNaN};
+  for (std::size_t i = 0; i < n; ++i) {
     DiskResult& r = results[i];
-    const Vec3 nan3{kNaN, kNaN, kNaN};
     r.start_position = r.start_velocity = r.position = r.velocity = nan3;
     r.t = r.psi = r.holonomy = r.energy = kNaN;
-    if (!starts.errors[i].empty()) {
+    if (starts.errors[i].empty()) {
+      valid.push_back(i);
+    } else {
       r.error = starts.errors[i];
       input_error[i] = 1;
-      return;
     }
-    const WalkState& s = starts.states[i];
-    try {
-      const WalkResult w = walk(surface, s, limits, options);
-      r.start_face = s.face;
-      r.start_position = surface.position_3d(s);
-      r.start_velocity = surface.velocity_3d(s);
-      r.face = w.final.face;
-      r.position = surface.position_3d(w.final);
-      r.velocity = surface.velocity_3d(w.final);
-      r.t = w.final.t;
-      r.psi = w.final.psi;
-      r.holonomy = w.final.holonomy;
-      r.energy = surface.energy(w.final);
-      r.crossings = w.crossings;
-      r.vertex_events = w.vertex_events;
-      r.boundary_events = w.boundary_events;
-      r.stop_reason = w.stop_reason;
-      r.ok = true;
-    } catch (const InputError& e) {
-      r.error = start_message(i, e.what());
-      input_error[i] = 1;
-    } catch (const std::exception& e) {
-      r.error = start_message(i, e.what());
+  }
+  // The disks go to the threads in chunks, and each chunk is walked by walk_many, which
+  // interleaves up to many.interleave walks in its thread (walk.h): while one disk waits
+  // for the record of its next face the others compute. A chunk is small enough that
+  // every thread gets about four (few disks: one disk each, all in parallel), and at most
+  // 64 disks. Neither the chunks nor the interleaving change a result (walk_many is walk()
+  // bit for bit), only the speed.
+  const std::size_t nv = valid.size();
+  const std::size_t chunk = std::clamp<std::size_t>(nv / (4 * std::size_t(threads)), 1, 64);
+  const std::size_t chunks = (nv + chunk - 1) / chunk;
+  const int interleave = std::max(1, many.interleave);
+  for_each_index(chunks, threads, [&](std::size_t c) {
+    const std::size_t b = c * chunk, e = std::min(nv, b + chunk);
+    std::vector<WalkState> s(e - b);
+    std::vector<WalkResult> w(e - b);
+    std::vector<std::exception_ptr> err(e - b);
+    for (std::size_t k = b; k < e; ++k) s[k - b] = starts.states[valid[k]];
+    walk_many(surface, s, limits, options, w, err, interleave);
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t i = valid[k];
+      DiskResult& r = results[i];
+      try {
+        if (err[k - b]) std::rethrow_exception(err[k - b]);
+        const WalkResult& f = w[k - b];
+        r.start_face = s[k - b].face;
+        r.start_position = surface.position_3d(s[k - b]);
+        r.start_velocity = surface.velocity_3d(s[k - b]);
+        r.face = f.final.face;
+        r.position = surface.position_3d(f.final);
+        r.velocity = surface.velocity_3d(f.final);
+        r.t = f.final.t;
+        r.psi = f.final.psi;
+        r.holonomy = f.final.holonomy;
+        r.energy = surface.energy(f.final);
+        r.crossings = f.crossings;
+        r.vertex_events = f.vertex_events;
+        r.boundary_events = f.boundary_events;
+        r.stop_reason = f.stop_reason;
+        r.ok = true;
+      } catch (const InputError& x) {
+        r.error = start_message(i, x.what());
+        input_error[i] = 1;
+      } catch (const std::exception& x) {
+        r.error = start_message(i, x.what());
+      }
     }
   });
   if (many.bad_starts == BadStarts::refuse)

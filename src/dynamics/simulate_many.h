@@ -9,7 +9,8 @@
 //     far an exact query allows that).
 //   - The result does not depend on the thread count, bit for bit: every disk is
 //     independent (walk() reads the const WalkSurface only) and deterministic, and each
-//     result goes to its own slot. Threads only change how fast.
+//     result goes to its own slot. Threads only change how fast, and so does the
+//     interleaving of several walks in one thread (walk_many, ManyOptions::interleave).
 //   - Bad starts (a non-finite position or velocity, a zero velocity, a velocity normal to
 //     its start face, psi0 not finite): by default the whole call is refused before any
 //     disk walks, with InputError naming the index of the first bad start and the reason
@@ -41,6 +42,10 @@ struct ManyOptions {
   // Worker threads; 0 = all cores (TBB's default concurrency). 1 runs in the calling thread.
   int threads = 0;
   BadStarts bad_starts = BadStarts::refuse;
+  // Walks interleaved per thread (walk_many in walk.h; 1 = one after the other). Only the
+  // speed depends on it: out of cache, 8 walks in turn ran the 1.31M-face sphere's random
+  // starts at about 1.8x the rate of one after the other (docs/performance.md).
+  int interleave = kDefaultInterleave;
 };
 
 // One disk's outcome. For ok == false only `error` (and `index`) mean anything: the

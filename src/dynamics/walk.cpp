@@ -6,7 +6,11 @@
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <exception>
+#include <new>
 #include <numbers>
+#include <span>
+#include <string>
 
 #include "core/error.h"
 #include "io/huge_pages.h"
@@ -709,68 +713,205 @@ WalkState advance_in_face(const WalkSurface& S, const WalkState& st, double tau)
   return to_mesh_numbering(S, advance_in_slot(S, in, tau));
 }
 
-// The walk (docs/model.md section 6), one face per iteration: find the exit (section 9), emit
-// the samples on the way, move to the exit with psi growing at omega_a (section 4), then
-// leave the face (transport, vertex or boundary). Inside, st.face is a slot of the
-// locality order; every sample and the result are in the mesh's numbering.
-WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
-                WalkSampleSink* sink) {
-  if (start.face >= S.mesh().num_faces()) throw InputError("walk: start face out of range");
-  if (!(std::abs(start.velocity) > 0) || !std::isfinite(std::abs(start.velocity)))
-    throw InputError("walk: the start velocity must be non-zero and finite");
-  if (!(limits.max_time >= 0)) throw InputError("walk: the time limit must be non-negative");
-  const double omega_a = S.disk().spin_rate();
-  const double dt_sample = options.sample_dt > 0 ? options.sample_dt : kInf;
-  WalkResult res;
-  WalkState st = start;
-  st.face = S.slot_of_face(start.face);
-  unsigned mask = 0;  // edges of the current face the disk stands on (none at the start)
-  int zero_time_run = 0;
-  double next_sample = dt_sample;
-  auto emit = [&](SampleKind kind, const WalkState& s) {
-    if (sink) sink->on_sample({kind, to_mesh_numbering(S, s)});
-  };
-  auto finish = [&](StopReason reason) {
-    res.final = to_mesh_numbering(S, st);
-    res.stop_reason = reason;
-    emit(SampleKind::end, st);
-    return res;
-  };
-  emit(SampleKind::start, st);
-  if (limits.max_crossings == 0) return finish(StopReason::crossing_limit);
-  for (;;) {
-    prefetch_neighbours(S, st.face, sink != nullptr);
-    const double remaining = limits.max_time - st.t;
-    const FaceExit x = find_exit(S, st, mask, remaining);
+namespace {
+
+// One walk as a resumable run (docs/model.md section 6), one face per step in two phases:
+//   exit()  find the exit from the current face (section 9), emit the samples on the way,
+//           move to the exit point with psi growing at omega_a (section 4);
+//   leave() leave the face (transport, vertex or boundary), emit, check the limits.
+// walk() runs them in turn; walk_many() interleaves several runs in one thread, between a
+// run's exit() (which names the next face) and its leave() (which reads that face's
+// record), so that the record's cache miss overlaps the other runs' work. Either way a
+// run performs the same operations in the same order: the same bits. Inside, st.face is
+// a slot of the locality order; every sample and the result are in the mesh's numbering.
+class WalkRun {
+ public:
+  WalkRun(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
+          WalkSampleSink* sink)
+      : S_(S), limits_(limits), options_(options), sink_(sink) {
+    if (start.face >= S.mesh().num_faces()) throw InputError("walk: start face out of range");
+    if (!(std::abs(start.velocity) > 0) || !std::isfinite(std::abs(start.velocity)))
+      throw InputError("walk: the start velocity must be non-zero and finite");
+    if (!(limits.max_time >= 0)) throw InputError("walk: the time limit must be non-negative");
+    omega_a_ = S.disk().spin_rate();
+    dt_sample_ = options.sample_dt > 0 ? options.sample_dt : kInf;
+    next_sample_ = dt_sample_;
+    st_ = start;
+    st_.face = S.slot_of_face(start.face);
+    emit(SampleKind::start, st_);
+    if (limits.max_crossings == 0) finish(StopReason::crossing_limit);
+  }
+
+  bool done() const { return done_; }
+  const WalkResult& result() const { return res_; }
+  // The slot of the current face (after exit(): the face being left).
+  Index slot() const { return st_.face; }
+  // After exit(): the slot the disk crosses into if it leaves through the edge's interior
+  // (kInvalidIndex on the boundary); a vertex pass reads more faces than this one.
+  Index next_slot() const {
+    const Index t = S_.packed()[st_.face].twin[exit_edge_];
+    return t == kInvalidIndex ? kInvalidIndex : t / 3;
+  }
+
+  // Returns false when the walk ended (a limit, trapped, stalled).
+  [[gnu::always_inline]] bool exit(bool prefetch) {
+    if (prefetch) prefetch_neighbours(S_, st_.face, sink_ != nullptr);
+    const double remaining = limits_.max_time - st_.t;
+    const FaceExit x = find_exit(S_, st_, mask_, remaining);
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
-    if (sink && span < kInf)
-      for (; next_sample < st.t + span; next_sample += dt_sample)
-        emit(SampleKind::interval, advance_in_slot(S, st, next_sample - st.t));
+    if (sink_ && span < kInf)
+      for (; next_sample_ < st_.t + span; next_sample_ += dt_sample_)
+        emit(SampleKind::interval, advance_in_slot(S_, st_, next_sample_ - st_.t));
     if (x.edge < 0 || !(x.t <= remaining)) {  // the limit comes first, or no exit at all
       if (remaining == kInf) return finish(StopReason::trapped);
-      st = advance_in_slot(S, st, remaining);
-      st.t = limits.max_time;
+      st_ = advance_in_slot(S_, st_, remaining);
+      st_.t = limits_.max_time;
       return finish(StopReason::time_limit);
     }
     // To the exit point: the in-face motion of section 4, psi at the spin rate.
-    st.t += x.t;
-    st.psi += omega_a * x.t;
-    st.position = x.position;
-    st.velocity = x.velocity;
-    zero_time_run = x.t > 0 ? 0 : zero_time_run + 1;
-    if (zero_time_run > limits.max_zero_time_crossings) return finish(StopReason::stalled);
+    st_.t += x.t;
+    st_.psi += omega_a_ * x.t;
+    st_.position = x.position;
+    st_.velocity = x.velocity;
+    zero_time_run_ = x.t > 0 ? 0 : zero_time_run_ + 1;
+    if (zero_time_run_ > limits_.max_zero_time_crossings) return finish(StopReason::stalled);
+    exit_edge_ = x.edge;
+    return true;
+  }
 
+  // Returns false when the walk ended (the boundary under stop, a crossing limit or cap).
+  [[gnu::always_inline]] bool leave() {
     SampleKind kind = SampleKind::crossing;
-    switch (leave_face(S, st, x.edge, options, mask)) {
-      case FaceChange::crossed_edge: ++res.crossings; break;
-      case FaceChange::passed_vertex: ++res.crossings, ++res.vertex_events, kind = SampleKind::vertex; break;
-      case FaceChange::reflected: ++res.boundary_events, kind = SampleKind::boundary; break;
-      case FaceChange::stopped: ++res.boundary_events; return finish(StopReason::boundary);
+    switch (leave_face(S_, st_, exit_edge_, options_, mask_)) {
+      case FaceChange::crossed_edge: ++res_.crossings; break;
+      case FaceChange::passed_vertex: ++res_.crossings, ++res_.vertex_events, kind = SampleKind::vertex; break;
+      case FaceChange::reflected: ++res_.boundary_events, kind = SampleKind::boundary; break;
+      case FaceChange::stopped: ++res_.boundary_events; return finish(StopReason::boundary);
     }
-    emit(kind, st);
-    if (res.crossings >= limits.max_crossings) return finish(StopReason::crossing_limit);
-    if (double(res.crossings) > limits.crossing_cap_base + limits.crossing_cap_per_time * st.t)
+    emit(kind, st_);
+    if (res_.crossings >= limits_.max_crossings) return finish(StopReason::crossing_limit);
+    if (double(res_.crossings) > limits_.crossing_cap_base + limits_.crossing_cap_per_time * st_.t)
       return finish(StopReason::crossing_cap);
+    return true;
+  }
+
+ private:
+  void emit(SampleKind kind, const WalkState& s) {
+    if (sink_) sink_->on_sample({kind, to_mesh_numbering(S_, s)});
+  }
+  bool finish(StopReason reason) {
+    res_.final = to_mesh_numbering(S_, st_);
+    res_.stop_reason = reason;
+    done_ = true;
+    emit(SampleKind::end, st_);
+    return false;
+  }
+
+  const WalkSurface& S_;
+  const WalkLimits& limits_;
+  const WalkOptions& options_;
+  WalkSampleSink* sink_;
+  double omega_a_ = 0, dt_sample_ = kInf, next_sample_ = kInf;
+  WalkResult res_;
+  WalkState st_;
+  unsigned mask_ = 0;  // edges of the current face the disk stands on (none at the start)
+  int zero_time_run_ = 0;
+  int exit_edge_ = -1;
+  bool done_ = false;
+};
+
+inline void prefetch_record(const WalkSurface& S, Index w) {
+  const char* q = reinterpret_cast<const char*>(S.packed() + w);
+  __builtin_prefetch(q);
+  __builtin_prefetch(q + 64);
+  __builtin_prefetch(q + 128);
+}
+
+}  // namespace
+
+WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
+                WalkSampleSink* sink) {
+  WalkRun run(S, start, limits, options, sink);
+  if (!run.done())
+    while (run.exit(true) && run.leave()) {
+    }
+  return run.result();
+}
+
+void walk_many(const WalkSurface& S, std::span<const WalkState> starts, const WalkLimits& limits,
+               const WalkOptions& options, std::span<WalkResult> results, std::span<std::exception_ptr> errors,
+               int interleave) {
+  if (results.size() != starts.size() || errors.size() != starts.size())
+    throw InputError("walk_many: " + std::to_string(starts.size()) + " starts but " +
+                     std::to_string(results.size()) + " results and " + std::to_string(errors.size()) +
+                     " error slots (one of each per start)");
+  if (interleave < 1) throw InputError("walk_many: interleave must be >= 1, got " + std::to_string(interleave));
+  constexpr int kMaxInterleave = 64;
+  const int k = std::min(interleave, kMaxInterleave);
+  // The active runs, in place (WalkRun holds references, so no assignment): lane l runs
+  // start index[l]; `pending` after exit(), before leave().
+  alignas(WalkRun) unsigned char storage[kMaxInterleave][sizeof(WalkRun)];
+  auto lane = [&](int l) { return std::launder(reinterpret_cast<WalkRun*>(storage[l])); };
+  std::size_t index[kMaxInterleave];
+  bool pending[kMaxInterleave], live[kMaxInterleave];
+  std::size_t next = 0;
+  // Starts the next start in lane l (or leaves it empty); a start that throws, or ends at
+  // once, is stored and the next one tried.
+  auto refill = [&](int l) {
+    live[l] = false;
+    while (next < starts.size()) {
+      const std::size_t i = next++;
+      try {
+        WalkRun* r = ::new (storage[l]) WalkRun(S, starts[i], limits, options, nullptr);
+        if (r->done()) {
+          results[i] = r->result();
+          r->~WalkRun();
+          continue;
+        }
+        index[l] = i, pending[l] = false, live[l] = true;
+        prefetch_record(S, r->slot());
+        return;
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  int active = 0;
+  for (int l = 0; l < k; ++l) {
+    refill(l);
+    active += live[l];
+  }
+  auto end_lane = [&](int l) {
+    WalkRun* r = lane(l);
+    results[index[l]] = r->result();
+    r->~WalkRun();
+    refill(l);
+    if (!live[l]) --active;
+  };
+  while (active > 0) {
+    for (int l = 0; l < k; ++l) {
+      if (!live[l]) continue;
+      WalkRun* r = lane(l);
+      try {
+        if (pending[l] && !r->leave()) {
+          end_lane(l);
+          continue;
+        }
+        if (!r->exit(false)) {
+          end_lane(l);
+          continue;
+        }
+      } catch (...) {
+        errors[index[l]] = std::current_exception();
+        r->~WalkRun();
+        refill(l);
+        if (!live[l]) --active;
+        continue;
+      }
+      pending[l] = true;
+      const Index g = r->next_slot();
+      if (g != kInvalidIndex) prefetch_record(S, g);
+    }
   }
 }
 

@@ -21,9 +21,11 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <new>
+#include <span>
 #include <type_traits>
 #include <utility>
 #include <string>
@@ -243,6 +245,20 @@ class WalkSurface {
 // velocity.
 WalkResult walk(const WalkSurface& surface, const WalkState& start, const WalkLimits& limits,
                 const WalkOptions& options, WalkSampleSink* sink = nullptr);
+
+// Many walks in one thread, interleaved (docs/performance.md, "Many disks: interleaved
+// walks"): up to `interleave` walks advance in turn, one face each, and each prefetches
+// the record of the face it is about to enter while the others work, so that its cache
+// miss overlaps their arithmetic instead of stalling the thread. results[i] is, bit for
+// bit, walk(surface, starts[i], limits, options) (no sink); a start that walk() would
+// refuse, or a walk that throws, leaves results[i] as it was and its exception in
+// errors[i] (the others go on). results and errors must have starts.size() entries
+// (InputError otherwise), interleave >= 1 (1: one walk after the other; values above 64
+// are taken as 64).
+inline constexpr int kDefaultInterleave = 8;
+void walk_many(const WalkSurface& surface, std::span<const WalkState> starts, const WalkLimits& limits,
+               const WalkOptions& options, std::span<WalkResult> results, std::span<std::exception_ptr> errors,
+               int interleave = kDefaultInterleave);
 
 // The in-face state at time tau after `state` (no crossing): closed form for the
 // constant-field models; numerical for linear / galerkin. For samples and tests.

@@ -10,11 +10,14 @@
 // crossings per second and the ratio are reported as counters. Rates are per CPU second
 // (the benchmark's CPU time; std::clock for the baseline): per core, whatever the load.
 #include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <ctime>
 #include <memory>
 #include <numbers>
@@ -139,7 +142,7 @@ void BM_WanderBigL0(benchmark::State& s) { wander(s, 8, 0.0); }
 void BM_WanderCachedFace(benchmark::State& s) { wander(s, 3, 0.3); }
 void BM_WanderBigFace(benchmark::State& s) { wander(s, 8, 0.3); }
 
-void random_starts(benchmark::State& state, double L) {
+void random_starts(benchmark::State& state, double L, int interleave = 0) {
   World& w = world();
   const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, {});
   std::mt19937_64 rng(16);
@@ -156,29 +159,66 @@ void random_starts(benchmark::State& state, double L) {
   WalkLimits lim;
   lim.max_time = 10.0;
   std::uint64_t total = 0;
+  std::vector<WalkResult> results(starts.size());
+  std::vector<std::exception_ptr> errors(starts.size());
   for (auto _ : state) {
-    for (const WalkState& st : starts) {
-      const WalkResult r = walk(S, st, lim, WalkOptions{});
-      benchmark::DoNotOptimize(r.final.position);
-      total += r.crossings;
+    if (interleave == 0) {
+      for (const WalkState& st : starts) {
+        const WalkResult r = walk(S, st, lim, WalkOptions{});
+        benchmark::DoNotOptimize(r.final.position);
+        total += r.crossings;
+      }
+      continue;
     }
+    walk_many(S, starts, lim, WalkOptions{}, results, errors, interleave);
+    for (const WalkResult& r : results) total += r.crossings;
+    benchmark::DoNotOptimize(results.data());
   }
+  if (interleave > 0)  // the same walks as walk(), bit for bit, or the benchmark is void
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      const WalkResult r = walk(S, starts[i], lim, WalkOptions{});
+      if (errors[i] || r.crossings != results[i].crossings || r.final.position != results[i].final.position ||
+          r.final.psi != results[i].final.psi || r.final.face != results[i].final.face) {
+        std::fprintf(stderr, "walk_many differs from walk() at start %zu\n", i);
+        std::abort();
+      }
+    }
   state.counters["crossings_per_second"] = benchmark::Counter(double(total), benchmark::Counter::kIsRate);
 }
 void BM_RandomStartsL0(benchmark::State& s) { random_starts(s, 0.0); }
 void BM_RandomStartsFace(benchmark::State& s) { random_starts(s, 0.3); }
+// The same 1000 walks by walk_many, interleaving range(0) walks in one thread.
+void BM_RandomStartsInterleavedL0(benchmark::State& s) { random_starts(s, 0.0, int(s.range(0))); }
+void BM_RandomStartsInterleavedFace(benchmark::State& s) { random_starts(s, 0.3, int(s.range(0))); }
 
-// Set-up: the face model and the walk surface of the 1.31M-face ellipsoid, one core.
+// Set-up: the face model and the walk surface of the 1.31M-face ellipsoid (issue 16 item 3:
+// 0.3 s for both on one core), on range(0) threads (a TBB arena of that size; the results
+// are the same bits for any count).
 void BM_SetUpFieldModel(benchmark::State& state) {
   Ellipsoid& e = ellipsoid(8);
-  for (auto _ : state) benchmark::DoNotOptimize(FieldModel::build(e.mesh, FieldModelKind::face).total_flux());
+  tbb::task_arena arena(int(state.range(0)));
+  for (auto _ : state)
+    arena.execute([&] { benchmark::DoNotOptimize(FieldModel::build(e.mesh, FieldModelKind::face).total_flux()); });
 }
 void BM_SetUpWalkSurface(benchmark::State& state) {
   Ellipsoid& e = ellipsoid(8);
-  for (auto _ : state) {
-    const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, 0.3, 1.0}, {});
-    benchmark::DoNotOptimize(&S);
-  }
+  tbb::task_arena arena(int(state.range(0)));
+  for (auto _ : state)
+    arena.execute([&] {
+      const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, 0.3, 1.0}, {});
+      benchmark::DoNotOptimize(&S);
+    });
+}
+// Both, as a run sets up (the target's sum).
+void BM_SetUpBoth(benchmark::State& state) {
+  Ellipsoid& e = ellipsoid(8);
+  tbb::task_arena arena(int(state.range(0)));
+  for (auto _ : state)
+    arena.execute([&] {
+      const FieldModel field = FieldModel::build(e.mesh, FieldModelKind::face);
+      const WalkSurface S = WalkSurface::build(e.mesh, field, {1.0, 0.3, 1.0}, {});
+      benchmark::DoNotOptimize(&S);
+    });
 }
 
 // ---- the naive baseline ---------------------------------------------------------------
@@ -298,8 +338,11 @@ BENCHMARK(BM_WanderCachedFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WanderBigFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomStartsL0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomStartsFace)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SetUpFieldModel)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SetUpWalkSurface)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RandomStartsInterleavedL0)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Arg(32);
+BENCHMARK(BM_RandomStartsInterleavedFace)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Arg(32);
+BENCHMARK(BM_SetUpFieldModel)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(2);
+BENCHMARK(BM_SetUpWalkSurface)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(2);
+BENCHMARK(BM_SetUpBoth)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(2);
 BENCHMARK(BM_NaiveRk4Baseline)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
