@@ -2,6 +2,12 @@
 // (docs/performance.md, "The walk's memory"). Kept apart from the walk loop (walk.cpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "dynamics/walk.h"
@@ -11,11 +17,32 @@ namespace gg {
 
 namespace {
 
+using Slots = FaceFrames::SlotVector;  // F indices, resized without a zero fill
+template <class T>
+using Uninit = std::vector<T, UninitAllocator<T>>;
+
+// Blocks of faces (or slots) handed to the threads: 8192 records are 1.5 MB of the walk's
+// array, enough to amortise a task and to keep each thread on its own huge pages.
+constexpr Index kBlock = 8192;
+template <class Body>
+void for_blocks(Index n, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<Index>(0, n, kBlock),
+                    [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); });
+}
+
+template <class T>
+void resize_huge(Uninit<T>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+  v.resize(n);  // no fill
+}
+
 // The locality order of the walk's arrays (docs/performance.md, "The walk's memory"): faces
 // sorted by the Morton code of their centroids (21 bits per axis in the bounding box),
 // ties by the mesh's index, by a least-significant-digit radix sort (16-bit digits). A
 // path's next face is then usually a few records away, on the same huge page.
-std::vector<Index> morton_slots(const HalfedgeMesh& mesh) {
+// slot[f]: the slot of face f.
+Slots morton_slots(const HalfedgeMesh& mesh) {
   const Index nf = mesh.num_faces();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
@@ -40,31 +67,71 @@ std::vector<Index> morton_slots(const HalfedgeMesh& mesh) {
     const double q = (c - 3.0 * l) * scale;
     return std::uint64_t(q > 0 ? std::min(q, double((1u << 21) - 1)) : 0.0);
   };
-  std::vector<std::uint64_t> key(nf), key2(nf);
-  std::vector<Index> order(nf), order2(nf);
+  // The keys, and the histograms of all four digits in the same pass. A stable sort of
+  // (key, face) pairs by key: the result is the same whatever the sort's schedule.
+  Uninit<std::uint64_t> key, key2;
+  resize_huge(key, nf);
+  resize_huge(key2, nf);
+  Slots a, b;
+  resize_huge(a, nf);
+  resize_huge(b, nf);
+  std::vector<Index> count(4u << 16, 0);
+  Index* const c0 = count.data();
+  Index* const c1 = c0 + (1u << 16);
+  Index* const c2 = c1 + (1u << 16);
+  Index* const c3 = c2 + (1u << 16);
   for (Index f = 0; f < nf; ++f) {
     const Triangle& t = tris[f];
     const Vec3 c = pos[t[0]] + pos[t[1]] + pos[t[2]];
-    key[f] = spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
-    order[f] = f;
+    const std::uint64_t k =
+        spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
+    key[f] = k;
+    ++c0[k & 0xffff];
+    ++c1[(k >> 16) & 0xffff];
+    ++c2[(k >> 32) & 0xffff];
+    ++c3[k >> 48];
   }
-  std::vector<Index> count(1u << 16);
-  for (int shift = 0; shift < 64; shift += 16) {
-    std::fill(count.begin(), count.end(), 0);
-    for (Index f = 0; f < nf; ++f) ++count[(key[f] >> shift) & 0xffff];
+  for (Index* c : {c0, c1, c2, c3}) {
     Index sum = 0;
-    for (Index& c : count) { const Index n = c; c = sum; sum += n; }
-    for (Index f = 0; f < nf; ++f) {
-      const Index d = count[(key[f] >> shift) & 0xffff]++;
-      key2[d] = key[f];
-      order2[d] = order[f];
+    for (Index d = 0; d < (1u << 16); ++d) {
+      const Index n = c[d];
+      c[d] = sum;
+      sum += n;
     }
-    key.swap(key2);
-    order.swap(order2);
   }
-  std::vector<Index> slot(nf);  // reuse order2's storage would alias; one more F array
-  for (Index w = 0; w < nf; ++w) slot[order[w]] = w;
-  return slot;
+  // Four scatters, ping-pong: key -> key2 (faces into b), key2 -> key (b -> a), key ->
+  // key2 (a -> b), and the last writes each face's slot, into a.
+  for (Index f = 0; f < nf; ++f) {
+    const std::uint64_t k = key[f];
+    const Index d = c0[k & 0xffff]++;
+    key2[d] = k;
+    b[d] = f;
+  }
+  for (Index i = 0; i < nf; ++i) {
+    const std::uint64_t k = key2[i];
+    const Index d = c1[(k >> 16) & 0xffff]++;
+    key[d] = k;
+    a[d] = b[i];
+  }
+  for (Index i = 0; i < nf; ++i) {
+    const std::uint64_t k = key[i];
+    const Index d = c2[(k >> 32) & 0xffff]++;
+    key2[d] = k;
+    b[d] = a[i];
+  }
+  for (Index i = 0; i < nf; ++i) a[b[i]] = c3[key2[i] >> 48]++;
+  return a;
+}
+
+// principal_angle of conj(rho), given a = principal_angle(rho), without a second atan2:
+// glibc's atan2 (and any that is odd in y, as IEEE 754 recommends) gives atan2(-y, x) =
+// -atan2(y, x) bit for bit, signed zeros included, so the two angles are negatives of each
+// other, except where principal_angle maps -pi to pi: both are pi there (atan2(+-0, x < 0)
+// = +-pi). A NaN (no finite input gives one) goes through atan2 again, for its sign bit.
+inline double conjugate_angle(double a, Complex back) {
+  if (a == std::numbers::pi) return a;
+  if (a != a) return principal_angle(back);
+  return -a;
 }
 
 }  // namespace
@@ -83,70 +150,94 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   s.gravity_ = gravity;
   s.has_gravity_ = norm2(gravity) > 0;
   const Index nf = mesh.num_faces();
-  const std::vector<Index> slot = morton_slots(mesh);
   s.packed_.reserve(nf);
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
   if (any_gravity) s.acceleration_.resize(nf);
-  // Pass 1, with the frames: the face's own geometry (corners, edges, omega, gravity).
-  s.frames_ = FaceFrames::build(mesh, slot, [&](Index f, const FaceFrame& fr) {
-    PackedWalkFace& w = s.packed_[slot[f]];
-    w.face = f;
-    const Complex* corner = fr.corner;
-    w.c1x = corner[1].real();
-    w.c2x = corner[2].real();
-    w.c2y = corner[2].imag();
-    double diameter = 0;
-    Complex dir[3];
-    for (int i = 0; i < 3; ++i) {
-      const Complex e = corner[(i + 1) % 3] - corner[i];
-      const double len = std::abs(e);
-      w.inv_len[i] = 1.0 / len;
-      dir[i] = len > 0 ? e / len : Complex(0, 0);
-      diameter = std::max(diameter, len);
+  s.frames_ = FaceFrames::with_unset_axes(mesh, morton_slots(mesh));
+  if (nf > 0) advise_huge_pages(s.frames_.axes_of_slot(0), std::size_t(nf) * 6 * sizeof(double));
+  PackedWalkFace* const packed = s.packed_.data();
+  Complex* const acceleration = s.acceleration_.data();
+  FaceFrames& frames = s.frames_;
+  const Index* const slot = frames.slots().data();
+  const auto pos = mesh.positions();
+  const auto tris = mesh.triangles();
+  // Pass 1, in the mesh's order (its arrays read in sequence, measured faster than the
+  // slots' order): the frames and the face's own geometry (corners, edges, omega, gravity).
+  for_blocks(nf, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const Index ws = slot[f];
+      const Triangle& t = tris[f];
+      const FaceFrame fr = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
+      frames.set_axes_of_slot(ws, fr.x_axis, fr.y_axis);
+      PackedWalkFace& w = packed[ws];
+      w.face = f;
+      const Complex* corner = fr.corner;
+      w.c1x = corner[1].real();
+      w.c2x = corner[2].real();
+      w.c2y = corner[2].imag();
+      double diameter = 0;
+      Complex dir[3];
+      for (int i = 0; i < 3; ++i) {
+        const Complex e = corner[(i + 1) % 3] - corner[i];
+        // Edge 0 is (|e0|, +0): hypot(x, +-0) = |x| exactly (C Annex F), so no call.
+        const double len = i == 0 ? e.real() : std::abs(e);
+        w.inv_len[i] = 1.0 / len;
+        dir[i] = len > 0 ? e / len : Complex(0, 0);
+        diameter = std::max(diameter, len);
+      }
+      w.d1x = dir[1].real(), w.d1y = dir[1].imag();
+      w.d2x = dir[2].real(), w.d2y = dir[2].imag();
+      w.diameter = diameter;
+      // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
+      // where it is only used as a scale.
+      w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
+      // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
+      // omega to 0 keeps 1/omega finite where it is used.
+      if (std::abs(w.omega) < 1e-290) w.omega = 0;
+      w.inv_omega = 1.0 / w.omega;
+      if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
     }
-    w.d1x = dir[1].real(), w.d1y = dir[1].imag();
-    w.d2x = dir[2].real(), w.d2y = dir[2].imag();
-    w.diameter = diameter;
-    // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
-    // where it is only used as a scale.
-    w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
-    // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
-    // omega to 0 keeps 1/omega finite where it is used.
-    if (std::abs(w.omega) < 1e-290) w.omega = 0;
-    w.inv_omega = 1.0 / w.omega;
-    if (any_gravity) s.acceleration_[slot[f]] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
   });
   // Pass 2: the crossings, the transport rotation of docs/model.md section 5 computed as
   // FaceTransport::build computes it (same expressions, same bits), each interior edge
-  // once for both of its halfedges.
-  for (Index f = 0; f < nf; ++f) {
-    PackedWalkFace& w = s.packed_[slot[f]];
-    for (int i = 0; i < 3; ++i) {
-      const Index h = 3 * f + Index(i);
-      const Index t = mesh.twin(h);
-      if (mesh.is_boundary_halfedge(t)) {
-        w.rot[i][0] = 1.0, w.rot[i][1] = 0.0, w.angle[i] = 0.0, w.twin[i] = kInvalidIndex;
-        continue;
+  // once for both of its halfedges, by the face of its lower halfedge (which also writes
+  // the twin's fields of the neighbour's record: each field has one writer).
+  for_blocks(nf, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const Index ws = slot[f];
+      PackedWalkFace& w = packed[ws];
+      const Vec3* const ax_f = frames.axes_of_slot(ws);
+      for (int i = 0; i < 3; ++i) {
+        const Index h = 3 * f + Index(i);
+        const Index t = mesh.twin(h);
+        if (mesh.is_boundary_halfedge(t)) {
+          w.rot[i][0] = 1.0, w.rot[i][1] = 0.0, w.angle[i] = 0.0, w.twin[i] = kInvalidIndex;
+          continue;
+        }
+        const Index g = t / 3;
+        const int j = int(t % 3);
+        const Index wg = slot[g];
+        w.twin[i] = 3 * wg + Index(j);
+        if (t < h) continue;  // done from the twin's side
+        const Vec3 edge = mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h));
+        const Vec3* const ax_g = frames.axes_of_slot(wg);
+        // FaceFrames::vector_to_2d of f and of g
+        const Complex d_f{dot(edge, ax_f[0]), dot(edge, ax_f[1])}, d_g{dot(edge, ax_g[0]), dot(edge, ax_g[1])};
+        Complex rho = d_g * std::conj(d_f);
+        const double r = std::abs(rho);
+        rho = r > 0 ? rho / r : Complex{1.0, 0.0};
+        const Complex back = std::conj(rho);
+        PackedWalkFace& u = packed[wg];
+        const double a = principal_angle(rho);
+        w.rot[i][0] = rho.real(), w.rot[i][1] = rho.imag();
+        w.angle[i] = a;
+        u.rot[j][0] = back.real(), u.rot[j][1] = back.imag();
+        u.angle[j] = conjugate_angle(a, back);
       }
-      const Index g = t / 3;
-      const int j = int(t % 3);
-      w.twin[i] = 3 * slot[g] + Index(j);
-      if (t < h) continue;  // done from the twin's side
-      const Vec3 edge = mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h));
-      const Complex d_f = s.frames_.vector_to_2d(f, edge), d_g = s.frames_.vector_to_2d(g, edge);
-      Complex rho = d_g * std::conj(d_f);
-      const double r = std::abs(rho);
-      rho = r > 0 ? rho / r : Complex{1.0, 0.0};
-      const Complex back = std::conj(rho);
-      PackedWalkFace& u = s.packed_[slot[g]];
-      w.rot[i][0] = rho.real(), w.rot[i][1] = rho.imag();
-      w.angle[i] = principal_angle(rho);
-      u.rot[j][0] = back.real(), u.rot[j][1] = back.imag();
-      u.angle[j] = principal_angle(back);
     }
-  }
+  });
   return s;
 }
 

@@ -8,7 +8,9 @@
 #include <array>
 #include <complex>
 #include <cstddef>
+#include <memory>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -27,6 +29,27 @@ struct FaceFrame {
   Complex corner[3];
 };
 FaceFrame face_frame(const Vec3& p0, const Vec3& p1, const Vec3& p2);
+
+// An allocator whose value-less construct() leaves the element unwritten: a vector of it
+// can be resized to n without a zero fill (the set-up's big arrays are written right
+// after; on the project's VM every byte written twice costs time). For implicit-lifetime
+// types (aggregates of doubles and integers), whose objects the allocation creates.
+template <class T>
+struct UninitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <class U>
+  void construct(U*) noexcept {
+    static_assert((std::is_trivially_destructible_v<U> && std::is_aggregate_v<U>) || std::is_arithmetic_v<U>);
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
 
 // Stores only the two axes per face (48 bytes); the origin is the mesh's first vertex of
 // the face, and the normal, area and corners are recomputed exactly on each call (the
@@ -50,6 +73,22 @@ class FaceFrames {
   // permutation of the faces; the walk's locality order), read back through it.
   template <class PerFace>
   static FaceFrames build(const HalfedgeMesh& mesh, std::vector<Index> slot, PerFace&& per_face);
+
+  // For a builder that computes the frames itself, slot by slot (the walk's set-up, in
+  // parallel blocks of slots: dynamics/walk_surface.cpp): the frames of mesh with the
+  // order slot (as above) and the axes left unwritten; the caller then sets every slot's
+  // axes once with set_axes_of_slot (distinct slots may be set from different threads),
+  // with the axes of face_frame(), before anything reads them.
+  using SlotVector = std::vector<Index, UninitAllocator<Index>>;
+  static FaceFrames with_unset_axes(const HalfedgeMesh& mesh, SlotVector slot) {
+    FaceFrames fr;
+    fr.pos_ = mesh.positions().data();
+    fr.tri_ = mesh.triangles().data();
+    fr.axes_.resize(slot.size());  // no fill
+    fr.slot_ = std::move(slot);
+    return fr;
+  }
+  void set_axes_of_slot(Index w, const Vec3& x, const Vec3& y) { axes_[w] = {x, y}; }
 
   Index num_faces() const { return Index(axes_.size()); }
 
@@ -91,6 +130,7 @@ class FaceFrames {
 
   // The storage order (identity unless built with one): slot(f), and the axes of a slot.
   Index slot(Index f) const { return at(f); }
+  std::span<const Index> slots() const { return slot_; }  // slot(f) for every f; empty: identity
   const Vec3* axes_of_slot(Index w) const { return &axes_[w].x; }
   std::size_t memory_bytes() const { return axes_.capacity() * sizeof(Axes) + slot_.capacity() * sizeof(Index); }
 
@@ -101,8 +141,8 @@ class FaceFrames {
   Index at(Index f) const { return slot_.empty() ? f : slot_[f]; }
   const Vec3* pos_ = nullptr;
   const Triangle* tri_ = nullptr;
-  std::vector<Axes> axes_;   // F, in slot order
-  std::vector<Index> slot_;  // F, or empty (identity)
+  std::vector<Axes, UninitAllocator<Axes>> axes_;  // F, in slot order
+  SlotVector slot_;                                // F, or empty (identity)
 };
 
 template <class PerFace>
@@ -111,7 +151,7 @@ FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, std::vector<Index> slot, 
   FaceFrames fr;
   fr.pos_ = mesh.positions().data();
   fr.tri_ = mesh.triangles().data();
-  fr.axes_.resize(nf);
+  fr.axes_.resize(nf);  // no fill: every slot is written below
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
   for (Index f = 0; f < nf; ++f) {
@@ -120,7 +160,7 @@ FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, std::vector<Index> slot, 
     fr.axes_[slot[f]] = {g.x_axis, g.y_axis};
     per_face(f, g);
   }
-  fr.slot_ = std::move(slot);
+  fr.slot_.assign(slot.begin(), slot.end());
   return fr;
 }
 

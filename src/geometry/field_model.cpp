@@ -8,6 +8,10 @@
 #include "core/error.h"
 #include "geometry/compensated_sum.h"
 #include "geometry/curvature.h"
+#include "io/huge_pages.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace gg {
 
@@ -16,8 +20,7 @@ namespace {
 // k solving M k = mu over the vertices with positive area (the others get k = 0: an
 // isolated vertex has an empty row). docs/model.md section 4, galerkin.
 std::vector<double> solve_p1_projection(const HalfedgeMesh& mesh, const std::vector<double>& face_area,
-                                        const std::vector<double>& vertex_area,
-                                        const std::vector<double>& mu) {
+                                        const std::vector<double>& vertex_area, std::span<const double> mu) {
   const Index nv = mesh.num_vertices();
   std::vector<int> row(nv, -1);
   int n = 0;
@@ -145,7 +148,7 @@ FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind k
   }
   for (Index v = 0; v < nv; ++v)
     if (vertex_area[v] > 0) fm.vertex_values_[v] /= vertex_area[v];
-  fm.face_flux_ = std::move(flux);
+  fm.face_flux_.assign(flux.begin(), flux.end());
   fm.total_flux_ = compensated_total(fm.face_flux_);
   fm.total_vertex_measure_ = compensated_total(fm.vertex_measure_);
   return fm;
@@ -158,19 +161,29 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   FieldModel fm;
   fm.kind_ = kind;
-  fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
-  fm.face_flux_.assign(nf, 0.0);
-  fm.vertex_measure_.assign(nv, 0.0);
-  fm.vertex_values_.assign(nv, 0.0);
-  if (kind == FieldModelKind::vertex) return fm;  // all curvature at the vertices
+  if (kind == FieldModelKind::vertex) {  // all curvature at the vertices
+    fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
+    fm.face_flux_.assign(nf, 0.0);
+    fm.vertex_measure_.assign(nv, 0.0);
+    fm.vertex_values_.assign(nv, 0.0);
+    return fm;
+  }
 
+  // Every big array is reserved and advised for huge pages before its first write: on
+  // the project's VM, first-touching fresh memory page by page costs more than the
+  // arithmetic (io/huge_pages.h).
   AngleDefectAndArea base;
+  reserve_huge(base.face_area, nf);
+  reserve_huge(base.angle_sum, nv);
+  reserve_huge(base.angle_defect, nv);
+  reserve_huge(base.boundary_turning, nv);
+  reserve_huge(base.barycentric_area, nv);
   compute_angle_defect_and_area(mesh, base);
   // Barycentric K_v, extrapolated at the boundary (docs/model.md sections 3, 4).
-  const std::vector<double> k =
-      curvature_density(mesh, base.boundary, base.angle_defect, base.barycentric_area);
+  std::vector<double> k = curvature_density(mesh, base.boundary, base.angle_defect, base.barycentric_area);
+  reserve_huge(fm.vertex_measure_, nv);
   for (Index v = 0; v < nv; ++v)
-    fm.vertex_measure_[v] = base.boundary[v] ? k[v] * base.barycentric_area[v] : base.angle_defect[v];
+    fm.vertex_measure_.push_back(base.boundary[v] ? k[v] * base.barycentric_area[v] : base.angle_defect[v]);
   fm.total_vertex_measure_ = compensated_total(fm.vertex_measure_);
 
   if (kind == FieldModelKind::galerkin) {
@@ -179,18 +192,32 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
     for (Index v = 0; v < nv; ++v)
       fm.galerkin_residual_ = std::max(fm.galerkin_residual_, std::abs(mk[v] - fm.vertex_measure_[v]));
   } else {
-    fm.vertex_values_ = k;
+    fm.vertex_values_ = std::move(k);
   }
-  for (Index f = 0; f < nf; ++f) {
-    const Triangle& t = mesh.triangle(f);
-    double* c = fm.corner_values_.data() + 3 * std::size_t(f);
-    for (int i = 0; i < 3; ++i) c[i] = fm.vertex_values_[t[i]];
-    if (kind == FieldModelKind::face) {
-      const double b = (c[0] + c[1] + c[2]) / 3.0;  // B_f = Phi_f / A_f
-      c[0] = c[1] = c[2] = b;
+  fm.corner_values_.reserve(3 * std::size_t(nf));
+  advise_huge_pages(fm.corner_values_.data(), fm.corner_values_.capacity() * sizeof(double));
+  fm.corner_values_.resize(3 * std::size_t(nf));  // no fill: every value is written below
+  fm.face_flux_.reserve(nf);
+  advise_huge_pages(fm.face_flux_.data(), fm.face_flux_.capacity() * sizeof(double));
+  fm.face_flux_.resize(nf);
+  // Each face writes only its own values: any split into blocks gives the same bits.
+  const double* const vertex_values = fm.vertex_values_.data();
+  const double* const face_area = base.face_area.data();
+  double* const corners = fm.corner_values_.data();
+  double* const face_flux = fm.face_flux_.data();
+  const Triangle* const tris = mesh.triangles().data();
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 16384), [&](const tbb::blocked_range<Index>& r) {
+    for (Index f = r.begin(); f < r.end(); ++f) {
+      const Triangle& t = tris[f];
+      double* c = corners + 3 * std::size_t(f);
+      for (int i = 0; i < 3; ++i) c[i] = vertex_values[t[i]];
+      if (kind == FieldModelKind::face) {
+        const double b = (c[0] + c[1] + c[2]) / 3.0;  // B_f = Phi_f / A_f
+        c[0] = c[1] = c[2] = b;
+      }
+      face_flux[f] = face_area[f] * ((c[0] + c[1] + c[2]) / 3.0);  // A_f * face_mean(f)
     }
-    fm.face_flux_[f] = base.face_area[f] * fm.face_mean(f);
-  }
+  });
   fm.total_flux_ = compensated_total(fm.face_flux_);
   return fm;
 }

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/face_frames.h"  // UninitAllocator
 #include "mesh/halfedge_mesh.h"
 
 namespace gg {
@@ -102,8 +103,9 @@ class FieldModel {
 
  private:
   FieldModelKind kind_ = FieldModelKind::face;
-  std::vector<double> corner_values_;
-  std::vector<double> face_flux_;
+  // The two face arrays are filled without a zero fill first (build(), in parallel blocks).
+  std::vector<double, UninitAllocator<double>> corner_values_;
+  std::vector<double, UninitAllocator<double>> face_flux_;
   std::vector<double> vertex_measure_;
   std::vector<double> vertex_values_;
   double total_flux_ = 0, total_vertex_measure_ = 0, galerkin_residual_ = 0;
