@@ -198,43 +198,52 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       if (std::abs(w.omega) < 1e-290) w.omega = 0;
       w.inv_omega = 1.0 / w.omega;
       if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
-    }
-  });
-  // Pass 2: the crossings, the transport rotation of docs/model.md section 5 computed as
-  // FaceTransport::build computes it (same expressions, same bits), each interior edge
-  // once for both of its halfedges, by the face of its lower halfedge (which also writes
-  // the twin's fields of the neighbour's record: each field has one writer).
-  for_blocks(nf, [&](Index begin, Index end) {
-    for (Index f = begin; f < end; ++f) {
-      const Index ws = slot[f];
-      PackedWalkFace& w = packed[ws];
-      const Vec3* const ax_f = frames.axes_of_slot(ws);
+      // The crossings' inputs: the twin in slot numbering, and in rot[i] (until pass 2
+      // replaces it by the rotation) the edge vector projected onto this face's frame
+      // (FaceFrames::vector_to_2d), the edge being the one the transport takes for both
+      // faces, head minus tail of the edge's lower halfedge (halfedge 3f + i runs from
+      // corner i to corner i + 1: the same positions, subtracted in the same order).
       for (int i = 0; i < 3; ++i) {
         const Index h = 3 * f + Index(i);
-        const Index t = mesh.twin(h);
-        if (mesh.is_boundary_halfedge(t)) {
+        const Index tw = mesh.twin(h);
+        if (mesh.is_boundary_halfedge(tw)) {
           w.rot[i][0] = 1.0, w.rot[i][1] = 0.0, w.angle[i] = 0.0, w.twin[i] = kInvalidIndex;
           continue;
         }
-        const Index g = t / 3;
-        const int j = int(t % 3);
-        const Index wg = slot[g];
-        w.twin[i] = 3 * wg + Index(j);
-        if (t < h) continue;  // done from the twin's side
-        const Vec3 edge = mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h));
-        const Vec3* const ax_g = frames.axes_of_slot(wg);
-        // FaceFrames::vector_to_2d of f and of g
-        const Complex d_f{dot(edge, ax_f[0]), dot(edge, ax_f[1])}, d_g{dot(edge, ax_g[0]), dot(edge, ax_g[1])};
+        w.twin[i] = 3 * slot[tw / 3] + tw % 3;
+        const Vec3& a = pos[t[i]];
+        const Vec3& b = pos[t[(i + 1) % 3]];
+        const Vec3 edge = h < tw ? b - a : a - b;
+        w.rot[i][0] = dot(edge, fr.x_axis);
+        w.rot[i][1] = dot(edge, fr.y_axis);
+      }
+    }
+  });
+  // Pass 2, in slot order (the neighbours' records are near): the crossings, the
+  // transport rotation of docs/model.md section 5 computed as FaceTransport::build
+  // computes it (same expressions, same bits), each interior edge once for both of its
+  // halfedges, by the face of its lower halfedge, which reads the two projections pass 1
+  // left and writes both records' rotation and angle (each field has one reader-writer).
+  for_blocks(nf, [&](Index begin, Index end) {
+    for (Index ws = begin; ws < end; ++ws) {
+      PackedWalkFace& w = packed[ws];
+      for (int i = 0; i < 3; ++i) {
+        const Index tw = w.twin[i];
+        if (tw == kInvalidIndex) continue;
+        const Index wg = tw / 3;
+        const int j = int(tw % 3);
+        PackedWalkFace& u = packed[wg];
+        if (3 * u.face + Index(j) < 3 * w.face + Index(i)) continue;  // done from the twin's side
+        const Complex d_f{w.rot[i][0], w.rot[i][1]}, d_g{u.rot[j][0], u.rot[j][1]};
         Complex rho = d_g * std::conj(d_f);
         const double r = std::abs(rho);
         rho = r > 0 ? rho / r : Complex{1.0, 0.0};
         const Complex back = std::conj(rho);
-        PackedWalkFace& u = packed[wg];
-        const double a = principal_angle(rho);
+        const double angle = principal_angle(rho);
         w.rot[i][0] = rho.real(), w.rot[i][1] = rho.imag();
-        w.angle[i] = a;
+        w.angle[i] = angle;
         u.rot[j][0] = back.real(), u.rot[j][1] = back.imag();
-        u.angle[j] = conjugate_angle(a, back);
+        u.angle[j] = conjugate_angle(angle, back);
       }
     }
   });
