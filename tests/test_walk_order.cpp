@@ -37,6 +37,42 @@ std::vector<TriangleSoup> meshes() {
   return out;
 }
 
+// The prefetch lookahead (PackedWalkFace::ahead, a hint that changes no result): every
+// offset it holds names a face two crossings on, through the face across that edge, and
+// it holds most of them (the offsets are 10 bits: faces farther away in the locality
+// order are left out). Read here by its layout in walk.h, independently of walk.cpp.
+TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
+  for (const TriangleSoup& soup : meshes()) {
+    const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+    const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+    const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.4, 1.0}, {});
+    const PackedWalkFace* rec = S.packed();
+    const Index nf = mesh.num_faces();
+    std::size_t possible = 0, held = 0;
+    for (Index w = 0; w < nf; ++w)
+      for (int e = 0; e < 3; ++e) {
+        const Index t = rec[w].twin[e];
+        std::vector<long long> onward;  // the faces beyond the one across e
+        if (t != kInvalidIndex)
+          for (int k = 1; k <= 2; ++k) {
+            const Index u = rec[t / 3].twin[(t % 3 + k) % 3];
+            if (u != kInvalidIndex) onward.push_back(u / 3);
+          }
+        possible += onward.size();
+        for (int k = 0; k < 2; ++k) {
+          long long d = static_cast<long long>((rec[w].ahead >> (10 * (2 * e + k))) & 1023u);
+          if (d >= 512) d -= 1024;
+          if (d == -512) continue;
+          ASSERT_NE(t, kInvalidIndex) << "a lookahead across a boundary edge";
+          const long long g = t / 3;
+          EXPECT_NE(std::find(onward.begin(), onward.end(), g + d), onward.end()) << "slot " << w << " edge " << e;
+          ++held;
+        }
+      }
+    EXPECT_GT(double(held), 0.8 * double(possible)) << held << " of " << possible;
+  }
+}
+
 TEST(WalkOrder, UnpackedValuesEqualTheIndependentFramesAndTransport) {
   for (const TriangleSoup& soup : meshes()) {
     const HalfedgeMesh mesh = HalfedgeMesh::build(soup);

@@ -38,6 +38,14 @@ const char* to_string(StopReason reason) {
 
 namespace {
 
+// The lookahead (PackedWalkFace::ahead): 10-bit signed slot offsets, -512 for none.
+constexpr int kAheadBits = 10;
+constexpr std::int64_t kAheadNone = -(std::int64_t(1) << (kAheadBits - 1));
+inline std::int64_t ahead_offset(std::uint64_t ahead, int e, int k) {
+  const std::int64_t d = std::int64_t((ahead >> (kAheadBits * (2 * e + k))) & ((1u << kAheadBits) - 1));
+  return d >= -kAheadNone ? d + 2 * kAheadNone : d;  // sign extension
+}
+
 // The face of a packed record as the exit searches read it: corners, edge directions and
 // lengths exactly as WalkFace holds them (corner 0 is the frame's origin, corner 1 on its
 // x-axis, so edge 0 runs along (1, 0)).
@@ -55,7 +63,9 @@ struct FaceView {
   double edge_len(int i) const { return i == 0 ? p->c1x : std::abs(corner((i + 1) % 3) - corner(i)); }
   double diameter() const { return p->diameter; }
   double omega() const { return p->omega; }
-  double inv_omega() const { return p->inv_omega; }
+  // 1 / omega as WalkSurface::build once stored it (the same division, the same bits;
+  // infinite for omega = 0).
+  double inv_omega() const { return 1.0 / p->omega; }
 };
 
 inline double grazing_band(const FaceView& F, int i) {
@@ -75,6 +85,27 @@ inline double packed_corner_angle(const FaceView& F, int i) {
 }
 
 }  // namespace
+
+void WalkSurface::fill_lookahead() {
+  PackedWalkFace* rec = packed_.data();
+  const std::int64_t nf = std::int64_t(packed_.size());
+  for (std::int64_t w = 0; w < nf; ++w) {
+    std::uint64_t bits = 0;
+    for (int e = 0; e < 3; ++e) {
+      const Index t = rec[w].twin[e];
+      for (int k = 0; k < 2; ++k) {
+        std::int64_t d = kAheadNone;
+        if (t != kInvalidIndex) {
+          const Index u = rec[t / 3].twin[(t % 3 + 1 + Index(k)) % 3];
+          if (u != kInvalidIndex) d = std::int64_t(u / 3) - std::int64_t(t / 3);
+          if (d <= kAheadNone || d >= -kAheadNone) d = kAheadNone;
+        }
+        bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
+      }
+    }
+    rec[w].ahead = bits;
+  }
+}
 
 WalkFace WalkSurface::face(Index f) const {
   const FaceView F = view(*this, slot_of_face(f));
@@ -210,6 +241,7 @@ inline double half_angle(double n, double d) {
   const bool at_vertex = std::popcount(mask) >= 2;
   const double Om = std::abs(omega);
   const double sigma = omega > 0 ? 1.0 : -1.0;
+  const double inv_omega = F.inv_omega();  // divided first: its latency hides behind the roots
   // The best root so far as its half-angle vector (d, n), n >= 0: angles in [0, pi] are
   // ordered by the sign of the cross product, so no division and no atan2 per root.
   double best_num = 0, best_den = 0;
@@ -281,10 +313,10 @@ inline double half_angle(double n, double d) {
   const double k = 2.0 * best_num / r2;
   // D = e^{i omega t} - 1 (omega t = sigma phi).
   const Complex D(-k * best_num, sigma * k * best_den);
-  x.t = 2.0 * half_angle(best_num, best_den) * std::abs(F.inv_omega());
+  x.t = 2.0 * half_angle(best_num, best_den) * std::abs(inv_omega);
   // p = p0 + v0 D / (i omega) = p0 - i v0 D / omega.
   const Complex vD = v0 * D;
-  x.position = p0 + Complex(vD.imag(), -vD.real()) * F.inv_omega();
+  x.position = p0 + Complex(vD.imag(), -vD.real()) * inv_omega;
   x.velocity = v0 + vD;
   return x;
 }
@@ -621,9 +653,12 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 
 // The walk is memory-bound on large meshes (the next face's record is a cache miss):
 // start loading the three neighbours' records (three lines each) while the exit is being
-// computed. (A second ring, prefetched from a stored list of each face's 2-ring, measured
-// no faster on the 1.31M-face wander and cost 24 bytes per face: not kept.)
-inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
+// computed.
+// The prefetch helpers must be always_inline: GCC 12 finds a function whose only effect is
+// __builtin_prefetch "pure" (ipa-pure-const) and deletes the calls to it, which it did to
+// every prefetch of walk() until issue 16's second pass (objdump showed no prefetcht0 in
+// gg::walk; the earlier measurements of "prefetching changes nothing" measured nothing).
+[[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
   const PackedWalkFace* base = S.packed();
   const PackedWalkFace& p = base[w];
   for (int i = 0; i < 3; ++i) {
@@ -638,6 +673,26 @@ inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
     const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
     __builtin_prefetch(a);
     __builtin_prefetch(a + 47);
+  }
+}
+
+// Leaving face w through edge e: the records two faces on (the face across e is already
+// on its way, prefetched with the neighbours). Without them the walk out of cache waits
+// on one dependent miss per crossing: a face's record names its neighbours, so the next
+// but one can be asked for only once the next has arrived (docs/performance.md, "Out of
+// cache").
+[[gnu::always_inline]] inline void prefetch_onward(const WalkSurface& S, Index w, int e) {
+  const PackedWalkFace& p = S.packed()[w];
+  const Index t = p.twin[e];
+  if (t == kInvalidIndex) return;
+  const std::int64_t g = std::int64_t(t / 3);
+  for (int k = 0; k < 2; ++k) {
+    const std::int64_t d = ahead_offset(p.ahead, e, k);
+    if (d == kAheadNone) continue;
+    const char* q = reinterpret_cast<const char*>(S.packed() + (g + d));
+    __builtin_prefetch(q);
+    __builtin_prefetch(q + 64);
+    __builtin_prefetch(q + 128);
   }
 }
 
@@ -776,6 +831,7 @@ class WalkRun {
     zero_time_run_ = x.t > 0 ? 0 : zero_time_run_ + 1;
     if (zero_time_run_ > limits_.max_zero_time_crossings) return finish(StopReason::stalled);
     exit_edge_ = x.edge;
+    if (prefetch) prefetch_onward(S_, st_.face, x.edge);
     return true;
   }
 
@@ -820,7 +876,7 @@ class WalkRun {
   bool done_ = false;
 };
 
-inline void prefetch_record(const WalkSurface& S, Index w) {
+[[gnu::always_inline]] inline void prefetch_record(const WalkSurface& S, Index w) {
   const char* q = reinterpret_cast<const char*>(S.packed() + w);
   __builtin_prefetch(q);
   __builtin_prefetch(q + 64);
@@ -908,6 +964,9 @@ void walk_many(const WalkSurface& S, std::span<const WalkState> starts, const Wa
         if (!live[l]) --active;
         continue;
       }
+      // Each lane asks only for the record it enters next: the single walk's neighbour
+      // and onward prefetches (exit(true)) slowed the interleaved walks (1.31M-face sphere,
+      // 8 lanes: L = 0 13.8 -> 11.3 M/s, face 9.4 -> 8.2 M/s, bench_walk).
       pending[l] = true;
       const Index g = r->next_slot();
       if (g != kInvalidIndex) prefetch_record(S, g);

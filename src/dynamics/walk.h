@@ -148,8 +148,8 @@ struct WalkCrossing {
 // docs/performance.md, "The walk's memory"): line 0 the exit search (the face's corners
 // (0,0), (c1x,0), (c2x,c2y) in its frame, the directions of edges 1 and 2, edge 0's being
 // (1,0), and omega), line 1 the crossing (transport rotations, twins in slot numbering,
-// the face's mesh index), line 2 the rest (rotation angles, 1/edge lengths, diameter,
-// 1/omega). Every value is the one the unpacked WalkFace / WalkCrossing hold, bit for bit.
+// the face's mesh index), line 2 the rest (rotation angles, 1/edge lengths, diameter, the
+// lookahead). Every value is the one the unpacked WalkFace / WalkCrossing hold, bit for bit.
 struct alignas(64) PackedWalkFace {
   double c1x, c2x, c2y;
   double d1x, d1y, d2x, d2y;
@@ -160,7 +160,12 @@ struct alignas(64) PackedWalkFace {
   double angle[3];
   double inv_len[3];
   double diameter;
-  double inv_omega;
+  // Where the path may go two faces on, for the prefetch only (walk.cpp): for each edge e
+  // the two other neighbours of the face across it, as 10-bit signed slot offsets from that
+  // face (bits 20 e + 10 k, k = 0, 1; -512: none or out of range; ~96% of the faces two
+  // crossings ahead on the wandering benchmark paths are in range). 1/omega is not stored:
+  // the exit search divides, bit for bit the value it used to read.
+  std::uint64_t ahead;
 };
 static_assert(sizeof(PackedWalkFace) == 192);
 
@@ -238,6 +243,9 @@ class WalkSurface {
   bool has_gravity_ = false;
   std::vector<PackedWalkFace, DefaultInitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
+
+  // Fills PackedWalkFace::ahead from the twins (walk.cpp); the last step of build().
+  void fill_lookahead();
 };
 
 // Walks from `start` (a state inside start.face, velocity tangent) until a limit.

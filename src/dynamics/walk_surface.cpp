@@ -196,7 +196,6 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
       // omega to 0 keeps 1/omega finite where it is used.
       if (std::abs(w.omega) < 1e-290) w.omega = 0;
-      w.inv_omega = 1.0 / w.omega;
       if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
       // The crossings' inputs: the twin in slot numbering, and in rot[i] (until pass 2
       // replaces it by the rotation) the edge vector projected onto this face's frame
@@ -247,6 +246,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       }
     }
   });
+  s.fill_lookahead();
   return s;
 }
 
