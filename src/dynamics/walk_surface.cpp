@@ -67,60 +67,72 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
     const double q = (c - 3.0 * l) * scale;
     return std::uint64_t(q > 0 ? std::min(q, double((1u << 21) - 1)) : 0.0);
   };
-  // The keys, and the histograms of all four digits in the same pass. A stable sort of
-  // (key, face) pairs by key: the result is the same whatever the sort's schedule.
+  // The keys (in parallel blocks), then a stable sort of the (key, face) pairs by key,
+  // least significant digit first, kDigits digits of kBits bits (their histograms all
+  // from one read of the keys): the result is the only stable order, whatever the schedule.
+  constexpr int kBits = 16;  // 8, 11 and 13 measured no faster
+  constexpr int kDigits = (63 + kBits - 1) / kBits;
+  constexpr Index kBuckets = Index(1) << kBits;
+  constexpr std::uint64_t kMask = kBuckets - 1;
   Uninit<std::uint64_t> key, key2;
   resize_huge(key, nf);
   resize_huge(key2, nf);
   Slots a, b;
   resize_huge(a, nf);
   resize_huge(b, nf);
-  std::vector<Index> count(4u << 16, 0);
-  Index* const c0 = count.data();
-  Index* const c1 = c0 + (1u << 16);
-  Index* const c2 = c1 + (1u << 16);
-  Index* const c3 = c2 + (1u << 16);
+  std::uint64_t* k0 = key.data();
+  std::uint64_t* k1 = key2.data();
+  for_blocks(nf, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const Triangle& t = tris[f];
+      const Vec3 c = pos[t[0]] + pos[t[1]] + pos[t[2]];
+      k0[f] = spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
+    }
+  });
+  std::vector<Index> count(std::size_t(kDigits) * kBuckets, 0);
   for (Index f = 0; f < nf; ++f) {
-    const Triangle& t = tris[f];
-    const Vec3 c = pos[t[0]] + pos[t[1]] + pos[t[2]];
-    const std::uint64_t k =
-        spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
-    key[f] = k;
-    ++c0[k & 0xffff];
-    ++c1[(k >> 16) & 0xffff];
-    ++c2[(k >> 32) & 0xffff];
-    ++c3[k >> 48];
+    const std::uint64_t k = k0[f];
+    for (int d = 0; d < kDigits; ++d) ++count[std::size_t(d) * kBuckets + ((k >> (d * kBits)) & kMask)];
   }
-  for (Index* c : {c0, c1, c2, c3}) {
+  for (int d = 0; d < kDigits; ++d) {
     Index sum = 0;
-    for (Index d = 0; d < (1u << 16); ++d) {
-      const Index n = c[d];
-      c[d] = sum;
+    for (Index* c = count.data() + std::size_t(d) * kBuckets, *e = c + kBuckets; c != e; ++c) {
+      const Index n = *c;
+      *c = sum;
       sum += n;
     }
   }
-  // Four scatters, ping-pong: key -> key2 (faces into b), key2 -> key (b -> a), key ->
-  // key2 (a -> b), and the last writes each face's slot, into a.
-  for (Index f = 0; f < nf; ++f) {
-    const std::uint64_t k = key[f];
-    const Index d = c0[k & 0xffff]++;
-    key2[d] = k;
-    b[d] = f;
+  // Ping-pong between (k0, faces in a) and (k1, b); the first pass reads the faces in
+  // order (no array), the last writes each face's slot instead of moving it.
+  Index* o0 = a.data();
+  Index* o1 = b.data();
+  for (int d = 0; d < kDigits; ++d) {
+    Index* const c = count.data() + std::size_t(d) * kBuckets;
+    const int shift = d * kBits;
+    if (d == kDigits - 1) {
+      // o1 is the other buffer: a when the faces are in b, and the reverse.
+      for (Index i = 0; i < nf; ++i) o1[o0[i]] = c[(k0[i] >> shift) & kMask]++;
+      std::swap(o0, o1);
+      break;
+    }
+    if (d == 0)
+      for (Index f = 0; f < nf; ++f) {
+        const std::uint64_t k = k0[f];
+        const Index w = c[k & kMask]++;
+        k1[w] = k;
+        o1[w] = f;
+      }
+    else
+      for (Index i = 0; i < nf; ++i) {
+        const std::uint64_t k = k0[i];
+        const Index w = c[(k >> shift) & kMask]++;
+        k1[w] = k;
+        o1[w] = o0[i];
+      }
+    std::swap(k0, k1);
+    std::swap(o0, o1);
   }
-  for (Index i = 0; i < nf; ++i) {
-    const std::uint64_t k = key2[i];
-    const Index d = c1[(k >> 16) & 0xffff]++;
-    key[d] = k;
-    a[d] = b[i];
-  }
-  for (Index i = 0; i < nf; ++i) {
-    const std::uint64_t k = key[i];
-    const Index d = c2[(k >> 32) & 0xffff]++;
-    key2[d] = k;
-    b[d] = a[i];
-  }
-  for (Index i = 0; i < nf; ++i) a[b[i]] = c3[key2[i] >> 48]++;
-  return a;
+  return o0 == a.data() ? std::move(a) : std::move(b);
 }
 
 // principal_angle of conj(rho), given a = principal_angle(rho), without a second atan2:
@@ -178,13 +190,13 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       w.c2x = corner[2].real();
       w.c2y = corner[2].imag();
       double diameter = 0;
-      Complex dir[3];
+      Complex dir[3];  // dir[0] is (1, 0) and not stored
       for (int i = 0; i < 3; ++i) {
         const Complex e = corner[(i + 1) % 3] - corner[i];
         // Edge 0 is (|e0|, +0): hypot(x, +-0) = |x| exactly (C Annex F), so no call.
         const double len = i == 0 ? e.real() : std::abs(e);
         w.inv_len[i] = 1.0 / len;
-        dir[i] = len > 0 ? e / len : Complex(0, 0);
+        if (i > 0) dir[i] = len > 0 ? e / len : Complex(0, 0);
         diameter = std::max(diameter, len);
       }
       w.d1x = dir[1].real(), w.d1y = dir[1].imag();
