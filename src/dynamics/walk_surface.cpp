@@ -166,7 +166,10 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
-  if (any_gravity) s.acceleration_.resize(nf);
+  if (any_gravity) {
+    reserve_huge(s.acceleration_, nf);
+    s.acceleration_.resize(nf);  // a zero fill (std::vector<Complex>), on huge pages at least
+  }
   s.frames_ = FaceFrames::with_unset_axes(mesh, morton_slots(mesh));
   if (nf > 0) advise_huge_pages(s.frames_.axes_of_slot(0), std::size_t(nf) * 6 * sizeof(double));
   PackedWalkFace* const packed = s.packed_.data();
