@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "core/error.h"
 #include "dynamics/walk.h"
@@ -68,8 +69,8 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
     return std::uint64_t(q > 0 ? std::min(q, double((1u << 21) - 1)) : 0.0);
   };
   // The keys (in parallel blocks), then a stable sort of the (key, face) pairs by key,
-  // least significant digit first, kDigits digits of kBits bits (their histograms all
-  // from one read of the keys): the result is the only stable order, whatever the schedule.
+  // least significant digit first, kDigits digits of kBits bits: the result is the only
+  // stable order, whatever the schedule or the number of chunks.
   constexpr int kBits = 16;  // 8, 11 and 13 measured no faster
   constexpr int kDigits = (63 + kBits - 1) / kBits;
   constexpr Index kBuckets = Index(1) << kBits;
@@ -89,48 +90,83 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
       k0[f] = spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
     }
   });
-  std::vector<Index> count(std::size_t(kDigits) * kBuckets, 0);
-  for (Index f = 0; f < nf; ++f) {
-    const std::uint64_t k = k0[f];
-    for (int d = 0; d < kDigits; ++d) ++count[std::size_t(d) * kBuckets + ((k >> (d * kBits)) & kMask)];
-  }
-  for (int d = 0; d < kDigits; ++d) {
-    Index sum = 0;
-    for (Index* c = count.data() + std::size_t(d) * kBuckets, *e = c + kBuckets; c != e; ++c) {
-      const Index n = *c;
-      *c = sum;
-      sum += n;
-    }
-  }
   // Ping-pong between (k0, faces in a) and (k1, b); the first pass reads the faces in
-  // order (no array), the last writes each face's slot instead of moving it.
+  // order (no array), the last writes each face's slot instead of moving it. scatter moves
+  // positions [begin, end) by digit d, c holding where each bucket's next one goes.
   Index* o0 = a.data();
   Index* o1 = b.data();
-  for (int d = 0; d < kDigits; ++d) {
-    Index* const c = count.data() + std::size_t(d) * kBuckets;
+  auto scatter = [&](int d, Index begin, Index end, Index* const c) {
     const int shift = d * kBits;
+    const std::uint64_t* const from = k0;
+    std::uint64_t* const to = k1;
+    const Index* const faces = o0;
+    Index* const out = o1;
     if (d == kDigits - 1) {
-      // o1 is the other buffer: a when the faces are in b, and the reverse.
-      for (Index i = 0; i < nf; ++i) o1[o0[i]] = c[(k0[i] >> shift) & kMask]++;
-      std::swap(o0, o1);
-      break;
-    }
-    if (d == 0)
-      for (Index f = 0; f < nf; ++f) {
-        const std::uint64_t k = k0[f];
+      for (Index i = begin; i < end; ++i) out[faces[i]] = c[(from[i] >> shift) & kMask]++;
+    } else if (d == 0) {
+      for (Index f = begin; f < end; ++f) {
+        const std::uint64_t k = from[f];
         const Index w = c[k & kMask]++;
-        k1[w] = k;
-        o1[w] = f;
+        to[w] = k;
+        out[w] = f;
       }
-    else
-      for (Index i = 0; i < nf; ++i) {
-        const std::uint64_t k = k0[i];
+    } else {
+      for (Index i = begin; i < end; ++i) {
+        const std::uint64_t k = from[i];
         const Index w = c[(k >> shift) & kMask]++;
-        k1[w] = k;
-        o1[w] = o0[i];
+        to[w] = k;
+        out[w] = faces[i];
       }
+    }
+  };
+  auto next_pass = [&] {
     std::swap(k0, k1);
     std::swap(o0, o1);
+  };
+  const int chunks = nf >= 4 * kBuckets ? std::max(1, tbb::this_task_arena::max_concurrency()) : 1;
+  if (chunks == 1) {
+    // One thread: every digit's histogram from one read of the keys.
+    std::vector<Index> count(std::size_t(kDigits) * kBuckets, 0);
+    for (Index f = 0; f < nf; ++f) {
+      const std::uint64_t k = k0[f];
+      for (int d = 0; d < kDigits; ++d) ++count[std::size_t(d) * kBuckets + ((k >> (d * kBits)) & kMask)];
+    }
+    for (int d = 0; d < kDigits; ++d) {
+      Index sum = 0;
+      for (Index* c = count.data() + std::size_t(d) * kBuckets, *e = c + kBuckets; c != e; ++c) {
+        const Index n = *c;
+        *c = sum;
+        sum += n;
+      }
+      scatter(d, 0, nf, count.data() + std::size_t(d) * kBuckets);
+      next_pass();
+    }
+  } else {
+    // Several: each pass histograms and scatters contiguous chunks of positions in
+    // parallel, chunk c's elements of a bucket placed after those of chunks before it (so
+    // the pass is as stable as the serial one, and the result the same).
+    std::vector<Index> count(std::size_t(chunks) * kBuckets);
+    auto chunk_begin = [&](int c) { return Index(std::uint64_t(nf) * unsigned(c) / unsigned(chunks)); };
+    for (int d = 0; d < kDigits; ++d) {
+      const int shift = d * kBits;
+      tbb::parallel_for(0, chunks, [&](int c) {
+        Index* const n = count.data() + std::size_t(c) * kBuckets;
+        std::fill(n, n + kBuckets, Index(0));
+        for (Index i = chunk_begin(c), e = chunk_begin(c + 1); i < e; ++i) ++n[(k0[i] >> shift) & kMask];
+      });
+      Index sum = 0;
+      for (Index bucket = 0; bucket < kBuckets; ++bucket)
+        for (int c = 0; c < chunks; ++c) {
+          Index& x = count[std::size_t(c) * kBuckets + bucket];
+          const Index n = x;
+          x = sum;
+          sum += n;
+        }
+      tbb::parallel_for(0, chunks, [&](int c) {
+        scatter(d, chunk_begin(c), chunk_begin(c + 1), count.data() + std::size_t(c) * kBuckets);
+      });
+      next_pass();
+    }
   }
   return o0 == a.data() ? std::move(a) : std::move(b);
 }
