@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -45,6 +44,10 @@ inline std::int64_t ahead_offset(std::uint64_t ahead, int e, int k) {
   const std::int64_t d = std::int64_t((ahead >> (kAheadBits * (2 * e + k))) & ((1u << kAheadBits) - 1));
   return d >= -kAheadNone ? d + 2 * kAheadNone : d;  // sign extension
 }
+
+// Whether the entry mask names two edges (the disk stands at their common corner). Not
+// std::popcount: without -mpopcnt that is a call into libgcc (1.6% of the cached walk).
+inline bool stands_at_vertex(unsigned mask) { return (mask & (mask - 1)) != 0; }
 
 // The face of a packed record as the exit searches read it: corners, edge directions and
 // lengths exactly as WalkFace holds them (corner 0 is the frame's origin, corner 1 on its
@@ -238,7 +241,7 @@ inline double half_angle(double n, double d) {
 // Inlined into the walk loop: when GCC stopped doing so on its own (a larger exit search
 // beside it), the face model ran at 0.81x (bench_walk).
 [[gnu::always_inline]] inline FaceExit arc_exit(const FaceView& F, Complex p0, Complex v0, double omega, unsigned mask) {
-  const bool at_vertex = std::popcount(mask) >= 2;
+  const bool at_vertex = stands_at_vertex(mask);
   const double Om = std::abs(omega);
   const double sigma = omega > 0 ? 1.0 : -1.0;
   const double inv_omega = F.inv_omega();  // divided first: its latency hides behind the roots
@@ -323,7 +326,7 @@ inline double half_angle(double n, double d) {
 
 // Straight line (no field, no acceleration): d(t) = d0 + P t.
 FaceExit line_exit(const FaceView& F, Complex p0, Complex v0, unsigned mask) {
-  const bool at_vertex = std::popcount(mask) >= 2;
+  const bool at_vertex = stands_at_vertex(mask);
   FaceExit x;
   for (int i = 0; i < 3; ++i) {
     const double P = inward_component(F, i, v0);
@@ -340,7 +343,7 @@ FaceExit line_exit(const FaceView& F, Complex p0, Complex v0, unsigned mask) {
 // Parabola (no field, constant acceleration a): d(t) = d0 + P t + alpha t^2 / 2, roots
 // by the stable quadratic formula.
 FaceExit parabola_exit(const FaceView& F, Complex p0, Complex v0, Complex a, unsigned mask) {
-  const bool at_vertex = std::popcount(mask) >= 2;
+  const bool at_vertex = stands_at_vertex(mask);
   FaceExit x;
   for (int i = 0; i < 3; ++i) {
     const double P = inward_component(F, i, v0);
@@ -392,7 +395,7 @@ inline double safe_step(double d, double dd, double acc) {
 template <class Motion>
 FaceExit bracketed_exit(const FaceView& F, Motion& motion, Complex p0, Complex v0, unsigned mask, double acc,
                         double vmax, double t_max) {
-  const bool at_vertex = std::popcount(mask) >= 2;
+  const bool at_vertex = stands_at_vertex(mask);
   double t = 0, d[3], d_start[3];
   Complex v = v0;
   for (int i = 0; i < 3; ++i) {
@@ -885,12 +888,24 @@ class WalkRun {
 
 }  // namespace
 
+// Prefetching pays only once the records outgrow the core's own caches: `simulate`, 1e7
+// crossings of the wander on the ellipsoid a=1, b=1.5, c=2 (CPU seconds, prefetching on /
+// off): 1,280 faces (0.25 MB of records) 0.72 / 0.64 (L = 0) and 1.08 / 0.99 (face);
+// 20,480 faces (3.9 MB) about even; 81,920 faces (15.7 MB) 1.04 / 1.74 and 1.29 / 1.98.
+// Below this size the walk runs without (the cached rate of before the prefetch).
+constexpr std::size_t kPrefetchAboveBytes = std::size_t(2) << 20;
+
 WalkResult walk(const WalkSurface& S, const WalkState& start, const WalkLimits& limits, const WalkOptions& options,
                 WalkSampleSink* sink) {
   WalkRun run(S, start, limits, options, sink);
-  if (!run.done())
+  if (run.done()) return run.result();
+  if (S.memory_bytes() > kPrefetchAboveBytes) {
     while (run.exit(true) && run.leave()) {
     }
+  } else {
+    while (run.exit(false) && run.leave()) {
+    }
+  }
   return run.result();
 }
 
