@@ -305,12 +305,10 @@ JetOptions jet_options(int degree, int rings, const std::string& fitter) {
 
 // The start of compare / converge: position and velocity together, or neither (speed).
 bool explicit_start(const py::object& position, const py::object& velocity, bool speed_given, Vec3& p, Vec3& v) {
-  if (position.is_none() != velocity.is_none()) throw UsageError("--position and --velocity go together");
-  if (position.is_none()) return false;
-  if (speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+  if (!explicit_start_given(!position.is_none(), !velocity.is_none(), speed_given)) return false;
   p = as_vec3(position, "position");
   v = as_vec3(velocity, "velocity");
-  if (!(norm(v) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  check_start_velocity(v);
   return true;
 }
 

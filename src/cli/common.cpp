@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "studies/compare.h"
 
 namespace gg::cli {
 
@@ -75,12 +76,10 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
 
 bool parse_explicit_start(const std::string& position_text, const std::string& velocity_text, bool speed_given,
                           Vec3& position, Vec3& velocity) {
-  if (position_text.empty() != velocity_text.empty()) throw UsageError("--position and --velocity go together");
-  if (position_text.empty()) return false;
-  if (speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+  if (!explicit_start_given(!position_text.empty(), !velocity_text.empty(), speed_given)) return false;
   position = parse_vec3(position_text, "--position");
   velocity = parse_vec3(velocity_text, "--velocity");
-  if (!(norm(velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+  check_start_velocity(velocity);
   return true;
 }
 

@@ -19,6 +19,17 @@
 
 namespace gg {
 
+bool explicit_start_given(bool position_given, bool velocity_given, bool speed_given) {
+  if (position_given != velocity_given) throw UsageError("--position and --velocity go together");
+  if (!position_given) return false;
+  if (speed_given) throw UsageError("--speed cannot be combined with --position / --velocity");
+  return true;
+}
+
+void check_start_velocity(const Vec3& velocity) {
+  if (!(norm(velocity) > 0)) throw InputError("--velocity is zero: the disk needs a speed");
+}
+
 using std::numbers::pi;
 
 CompareSamples parse_compare_samples(const std::string& name) {

@@ -30,6 +30,14 @@ enum class CompareSamples { centroids, random };
 // "centroids" | "random"; anything else is a UsageError.
 CompareSamples parse_compare_samples(const std::string& name);
 
+// The rule of an explicit start for compare and converge, for every front end (the
+// program's --position/--velocity/--speed, the Python module's keywords): a position and a
+// velocity go together or not at all (UsageError), not with a speed (UsageError); returns
+// whether the start is explicit. Then check_start_velocity on the parsed velocity: a zero
+// velocity is an InputError. The messages name the program's options.
+bool explicit_start_given(bool position_given, bool velocity_given, bool speed_given);
+void check_start_velocity(const Vec3& velocity);
+
 struct CompareOptions {
   std::vector<FieldModelKind> fields{FieldModelKind::face};
   CompareSamples samples = CompareSamples::centroids;
