@@ -43,8 +43,9 @@ struct ManyOptions {
   int threads = 0;
   BadStarts bad_starts = BadStarts::refuse;
   // Walks interleaved per thread (walk_many in walk.h; 1 = one after the other). Only the
-  // speed depends on it: out of cache, 8 walks in turn ran the 1.31M-face sphere's random
-  // starts at about 1.8x the rate of one after the other (docs/performance.md).
+  // speed depends on it: out of cache, 4 walks in turn ran the 1.31M-face sphere's random
+  // starts at about 1.4x (L = 0) and 1.05x (face model) the rate of one after the other
+  // (docs/performance.md, "Second pass"); 8 and more gained no more.
   int interleave = kDefaultInterleave;
 };
 

@@ -263,7 +263,7 @@ WalkResult walk(const WalkSurface& surface, const WalkState& start, const WalkLi
 // errors[i] (the others go on). results and errors must have starts.size() entries
 // (InputError otherwise), interleave >= 1 (1: one walk after the other; values above 64
 // are taken as 64).
-inline constexpr int kDefaultInterleave = 8;
+inline constexpr int kDefaultInterleave = 4;
 void walk_many(const WalkSurface& surface, std::span<const WalkState> starts, const WalkLimits& limits,
                const WalkOptions& options, std::span<WalkResult> results, std::span<std::exception_ptr> errors,
                int interleave = kDefaultInterleave);

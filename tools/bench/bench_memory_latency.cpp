@@ -1,0 +1,51 @@
+// The floor under the walk out of cache (docs/performance.md, "Second pass"): the time of
+// one dependent read into an array of 192-byte records (the walk's PackedWalkFace size),
+// each naming the next at random, so that every read waits for the one before, as a
+// crossing waits for the record of its next face. Records on transparent huge pages as
+// the walk's are (io/huge_pages.h). Arguments: the number of records (1,280 and 20,480 fit
+// the caches; 1,310,720 is the level-8 meshes' 252 MB).
+//   ns_per_read   the latency of one dependent read at that size
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "io/huge_pages.h"
+
+namespace {
+
+struct alignas(64) Record {
+  std::uint32_t next;
+  std::uint32_t pad[47];
+};
+static_assert(sizeof(Record) == 192);
+
+void BM_DependentRead(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  std::vector<Record> r;
+  gg::reserve_huge(r, n);
+  r.resize(n);
+  // The records chained in a random order (fixed seed), one cycle through all: no record
+  // is read twice before every other has been.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(16));
+  for (std::size_t i = 0; i < n; ++i) r[order[i]].next = order[(i + 1) % n];
+  constexpr std::uint64_t kReads = 1 << 22;
+  std::uint32_t c = 0;
+  for (auto _ : state) {
+    for (std::uint64_t k = 0; k < kReads; ++k) c = r[c].next;
+    benchmark::DoNotOptimize(c);
+  }
+  // (reads / 1e9) per second, inverted: nanoseconds per read.
+  state.counters["ns_per_read"] = benchmark::Counter(double(state.iterations()) * double(kReads) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_DependentRead)->Arg(1280)->Arg(20480)->Arg(81920)->Arg(1310720)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
