@@ -4,6 +4,8 @@
 #include <array>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <boost/numeric/odeint.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <cmath>
 #include <exception>
 #include <new>
@@ -89,25 +91,29 @@ inline double packed_corner_angle(const FaceView& F, int i) {
 
 }  // namespace
 
+// In TBB blocks as build()'s passes are: each record writes only its own `ahead` and
+// reads the twins, all written before (the same bits for any thread count).
 void WalkSurface::fill_lookahead() {
   PackedWalkFace* rec = packed_.data();
   const std::int64_t nf = std::int64_t(packed_.size());
-  for (std::int64_t w = 0; w < nf; ++w) {
-    std::uint64_t bits = 0;
-    for (int e = 0; e < 3; ++e) {
-      const Index t = rec[w].twin[e];
-      for (int k = 0; k < 2; ++k) {
-        std::int64_t d = kAheadNone;
-        if (t != kInvalidIndex) {
-          const Index u = rec[t / 3].twin[(t % 3 + 1 + Index(k)) % 3];
-          if (u != kInvalidIndex) d = std::int64_t(u / 3) - std::int64_t(t / 3);
-          if (d <= kAheadNone || d >= -kAheadNone) d = kAheadNone;
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nf, 8192), [&](const tbb::blocked_range<std::int64_t>& r) {
+    for (std::int64_t w = r.begin(); w < r.end(); ++w) {
+      std::uint64_t bits = 0;
+      for (int e = 0; e < 3; ++e) {
+        const Index t = rec[w].twin[e];
+        for (int k = 0; k < 2; ++k) {
+          std::int64_t d = kAheadNone;
+          if (t != kInvalidIndex) {
+            const Index u = rec[t / 3].twin[(t % 3 + 1 + Index(k)) % 3];
+            if (u != kInvalidIndex) d = std::int64_t(u / 3) - std::int64_t(t / 3);
+            if (d <= kAheadNone || d >= -kAheadNone) d = kAheadNone;
+          }
+          bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
         }
-        bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
       }
+      rec[w].ahead = bits;
     }
-    rec[w].ahead = bits;
-  }
+  });
 }
 
 WalkFace WalkSurface::face(Index f) const {
