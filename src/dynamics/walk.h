@@ -169,24 +169,6 @@ struct alignas(64) PackedWalkFace {
 };
 static_assert(sizeof(PackedWalkFace) == 192);
 
-// An allocator that default-initialises (no zero-fill of records about to be written).
-template <class T>
-struct DefaultInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = DefaultInitAllocator<U>;
-  };
-  using std::allocator<T>::allocator;
-  template <class U>
-  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-
 // Everything the walk reads, precomputed once. The walk's own arrays are stored in a
 // locality order (faces along a Morton curve of their centroids, so that a face's
 // neighbours are near it in memory; docs/performance.md, "The walk's memory"), but every
@@ -241,7 +223,7 @@ class WalkSurface {
   DiskParameters disk_;
   Vec3 gravity_;
   bool has_gravity_ = false;
-  std::vector<PackedWalkFace, DefaultInitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
+  std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
 
   // Fills PackedWalkFace::ahead from the twins (walk.cpp); the last step of build().
