@@ -553,7 +553,8 @@ py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocitie
                        std::optional<double> time, std::optional<long long> crossings, std::optional<int> threads,
                        const std::string& field, py::object gravity, double axial_inertia,
                        const std::string& reference, const std::string& boundary, py::object psi0,
-                       const std::string& bad_starts, int jet_degree, int jet_rings, const std::string& jet_fitter) {
+                       const std::string& bad_starts, int jet_degree, int jet_rings, const std::string& jet_fitter,
+                       int interleave) {
   std::vector<Vec3> ps, vs;
   py::object keep_p, keep_v;
   const std::span<const Vec3> P = vec3_span(positions, "positions", ps, keep_p);
@@ -582,6 +583,8 @@ py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocitie
     if (*threads < 0) throw UsageError("threads must be >= 0 (0 or None: all cores), not " + std::to_string(*threads));
     many.threads = *threads;
   }
+  if (interleave < 1) throw UsageError("interleave must be >= 1 (walks in turn per thread), not " + std::to_string(interleave));
+  many.interleave = interleave;
   if (bad_starts == "refuse") many.bad_starts = BadStarts::refuse;
   else if (bad_starts == "report") many.bad_starts = BadStarts::report;
   else throw UsageError("unknown bad_starts '" + bad_starts + "' (expected refuse or report)");
@@ -710,13 +713,14 @@ void add_simulate_many(py::module_& m) {
         "time"_a = py::none(), "crossings"_a = py::none(), "threads"_a = py::none(), py::kw_only(),
         "field"_a = "face", "gravity"_a = py::none(), "axial_inertia"_a = 1.0, "reference"_a = "",
         "boundary"_a = "stop", "psi0"_a = py::none(), "bad_starts"_a = "refuse", "jet_degree"_a = 4,
-        "jet_rings"_a = 1, "jet_fitter"_a = "own",
+        "jet_rings"_a = 1, "jet_fitter"_a = "own", "interleave"_a = kDefaultInterleave,
         "simulate_many(mesh, positions, velocities, mass, spin_momentum, time=None, crossings=None, threads=None, "
         "*, field='face', gravity=None, axial_inertia=1.0, reference='', boundary='stop', psi0=None, "
-        "bad_starts='refuse', ...) -> dict\n\n"
+        "bad_starts='refuse', ..., interleave=4) -> dict\n\n"
         "One disk per row of positions / velocities ((k, 3) float64; a C-contiguous array is read in place), "
         "each placed and walked exactly as simulate() would (exactly one of time and crossings), in parallel "
-        "with TBB on `threads` threads (None or 0: all cores). The result does not depend on the thread count. "
+        "with TBB on `threads` threads (None or 0: all cores), `interleave` walks in turn per thread (a speed "
+        "setting: the next face of one is fetched while the others compute). The result depends on neither. "
         "Returns arrays in input order: final_position (k, 3), final_velocity (k, 3), final_face, t, psi, "
         "holonomy, energy, crossings, vertex_events, boundary_events, stop_reason (strings), start_face, "
         "start_position, start_velocity, ok (bool); 'error' (list of messages) when bad_starts='report' let a "

@@ -152,6 +152,13 @@ def test_simulate_many_does_not_depend_on_the_thread_count():
     for r in runs[1:]:
         for key in ("final_position", "final_velocity", "final_face", "psi", "crossings", "stop_reason", "t"):
             assert np.array_equal(r[key], runs[0][key]), key
+    # Nor on the number of walks interleaved per thread (a speed setting).
+    for k in (1, 3, 16):
+        r = gg.simulate_many(m, P, V, 1.0, 3.0, time=3.0, threads=2, interleave=k)
+        for key in ("final_position", "final_velocity", "final_face", "psi", "crossings", "stop_reason", "t"):
+            assert np.array_equal(r[key], runs[0][key]), (k, key)
+    with pytest.raises(gg.UsageError, match="interleave must be >= 1"):
+        gg.simulate_many(m, P, V, 1.0, 3.0, time=3.0, interleave=0)
     # Input layouts: a Fortran-ordered copy of the same starts gives the same result.
     f = gg.simulate_many(m, np.asfortranarray(P), np.asfortranarray(V), 1.0, 3.0, time=3.0)
     assert np.array_equal(f["final_position"], runs[0]["final_position"])
