@@ -138,8 +138,14 @@ std::vector<double> curvature_density(const HalfedgeMesh& mesh, const std::vecto
                                       const std::vector<double>& vertex_area) {
   const Index nv = mesh.num_vertices();
   std::vector<double> k(nv, 0.0);
-  for (Index v = 0; v < nv; ++v)
+  bool any_boundary = false;
+  for (Index v = 0; v < nv; ++v) {
+    any_boundary |= boundary[v] != 0;
     if (!boundary[v] && vertex_area[v] > 0) k[v] = angle_defect[v] / vertex_area[v];
+  }
+  // A closed mesh is done: what follows writes boundary vertices only (and its two V
+  // arrays and edge pass were a quarter of FieldModel::build on a closed 1.31M-face mesh).
+  if (!any_boundary) return k;
   // Boundary vertices: sum Theta_u / sum A_u over interior neighbours u, each edge once.
   std::vector<double> num(nv, 0.0), den(nv, 0.0);
   for (Index e = 0; e < mesh.num_edges(); ++e) {
