@@ -236,8 +236,8 @@ class WalkSurface {
 WalkResult walk(const WalkSurface& surface, const WalkState& start, const WalkLimits& limits,
                 const WalkOptions& options, WalkSampleSink* sink = nullptr);
 
-// Many walks in one thread, interleaved (docs/performance.md, "Many disks: interleaved
-// walks"): up to `interleave` walks advance in turn, one face each, and each prefetches
+// Many walks in one thread, interleaved (docs/performance.md, "Second pass"): up to
+// `interleave` walks advance in turn, one face each, and each prefetches
 // the record of the face it is about to enter while the others work, so that its cache
 // miss overlaps their arithmetic instead of stalling the thread. results[i] is, bit for
 // bit, walk(surface, starts[i], limits, options) (no sink); a start that walk() would
