@@ -37,7 +37,7 @@ std::vector<TriangleSoup> meshes() {
   return out;
 }
 
-// The prefetch lookahead (PackedWalkFace::ahead, a hint that changes no result): every
+// The prefetch lookahead (WalkSurface::packed_ahead, a hint that changes no result): every
 // offset it holds names a face two crossings on, through the face across that edge, and
 // it holds most of them (the offsets are 10 bits: faces farther away in the locality
 // order are left out). Read here by its layout in walk.h, independently of walk.cpp.
@@ -47,6 +47,7 @@ TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
     const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
     const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.4, 1.0}, {});
     const PackedWalkFace* rec = S.packed();
+    const std::uint64_t* ahead = S.packed_ahead();
     const Index nf = mesh.num_faces();
     std::size_t possible = 0, held = 0;
     for (Index w = 0; w < nf; ++w)
@@ -60,7 +61,7 @@ TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
           }
         possible += onward.size();
         for (int k = 0; k < 2; ++k) {
-          long long d = static_cast<long long>((rec[w].ahead >> (10 * (2 * e + k))) & 1023u);
+          long long d = static_cast<long long>((ahead[w] >> (10 * (2 * e + k))) & 1023u);
           if (d >= 512) d -= 1024;
           if (d == -512) continue;
           ASSERT_NE(t, kInvalidIndex) << "a lookahead across a boundary edge";

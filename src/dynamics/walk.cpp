@@ -39,7 +39,7 @@ const char* to_string(StopReason reason) {
 
 namespace {
 
-// The lookahead (PackedWalkFace::ahead): 10-bit signed slot offsets, -512 for none.
+// The lookahead (WalkSurface::packed_ahead): 10-bit signed slot offsets, -512 for none.
 constexpr int kAheadBits = 10;
 constexpr std::int64_t kAheadNone = -(std::int64_t(1) << (kAheadBits - 1));
 inline std::int64_t ahead_offset(std::uint64_t ahead, int e, int k) {
@@ -57,16 +57,28 @@ inline bool stands_at_vertex(unsigned mask) { return (mask & (mask - 1)) != 0; }
 struct FaceView {
   const PackedWalkFace* p;
   Complex acceleration;
+  double max_band;  // WalkSurface::max_grazing_band
 
-  Complex corner(int i) const {
+  [[gnu::always_inline]] Complex corner(int i) const {
     return i == 0 ? Complex(0.0, 0.0) : (i == 1 ? Complex(p->c1x, 0.0) : Complex(p->c2x, p->c2y));
   }
-  Complex edge_dir(int i) const {
+  [[gnu::always_inline]] Complex edge_dir(int i) const {
     return i == 0 ? Complex(p->c1x > 0 ? 1.0 : 0.0, 0.0) : (i == 1 ? Complex(p->d1x, p->d1y) : Complex(p->d2x, p->d2y));
   }
-  double inv_edge_len(int i) const { return p->inv_len[i]; }
+  // 1 / length as build() divided it (edge 0's length is c1x: its vector is (c1x, +0)).
+  // Indexed, not selected: the exit edge is a coin toss for the branch predictor.
+  [[gnu::always_inline]] double inv_edge_len(int i) const {
+    const double inv[3] = {1.0 / p->c1x, p->inv_len1, p->inv_len2};
+    return inv[i];
+  }
   double edge_len(int i) const { return i == 0 ? p->c1x : std::abs(corner((i + 1) % 3) - corner(i)); }
-  double diameter() const { return p->diameter; }
+  // The longest edge, as build() took it (the same lengths, the same max, in the same
+  // order); not stored: read only by the bracketed exits and the grazing band's exact test.
+  double diameter() const {
+    double d = 0;
+    for (int i = 0; i < 3; ++i) d = std::max(d, edge_len(i));
+    return d;
+  }
   double omega() const { return p->omega; }
   // 1 / omega as WalkSurface::build once stored it (the same division, the same bits;
   // infinite for omega = 0).
@@ -79,7 +91,7 @@ inline double grazing_band(const FaceView& F, int i) {
 
 inline FaceView view(const WalkSurface& S, Index w) {
   const Complex* acc = S.packed_acceleration();
-  return {S.packed() + w, acc ? acc[w] : Complex(0.0, 0.0)};
+  return {S.packed() + w, acc ? acc[w] : Complex(0.0, 0.0), S.max_grazing_band()};
 }
 
 // Corner angle at corner i of a record, atan2(|a x b|, a.b) in the face plane (docs/model.md
@@ -111,7 +123,7 @@ void WalkSurface::fill_lookahead() {
           bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
         }
       }
-      rec[w].ahead = bits;
+      ahead_[std::size_t(w)] = bits;
     }
   });
 }
@@ -132,12 +144,22 @@ WalkFace WalkSurface::face(Index f) const {
   return w;
 }
 
-WalkCrossing WalkSurface::crossing(Index h) const {
-  const PackedWalkFace& p = packed_[slot_of_face(h / 3)];
+namespace {
+// The crossing of slot halfedge h (packed_transport, walk.h), twin in slot numbering.
+inline WalkCrossing slot_crossing(const PackedWalkFace* rec, Index h) {
+  const PackedWalkFace& p = rec[h / 3];
   const int i = int(h % 3);
   const Index t = p.twin[i];
-  return {Complex(p.rot[i][0], p.rot[i][1]), p.angle[i],
-          t == kInvalidIndex ? kInvalidIndex : 3 * packed_[t / 3].face + t % 3};
+  if (t == kInvalidIndex) return {Complex(1.0, 0.0), 0.0, kInvalidIndex};
+  const PackedTransport x = packed_transport(p, i, rec[t / 3], int(t % 3), h < t);
+  return {x.rotation, x.angle, t};
+}
+}  // namespace
+
+WalkCrossing WalkSurface::crossing(Index h) const {
+  WalkCrossing c = slot_crossing(packed_.data(), 3 * slot_of_face(h / 3) + h % 3);
+  if (c.twin != kInvalidIndex) c.twin = 3 * face_of_slot_[c.twin / 3] + c.twin % 3;
+  return c;
 }
 
 double WalkSurface::corner_angle(Index h) const {
@@ -169,7 +191,8 @@ double angle_sum_at(const WalkSurface& S, Index v) {
 double WalkSurface::vertex_angle_sum(Index v) const { return angle_sum_at(*this, v); }
 
 std::size_t WalkSurface::memory_bytes() const {
-  return packed_.capacity() * sizeof(PackedWalkFace) + acceleration_.capacity() * sizeof(Complex);
+  return packed_.capacity() * sizeof(PackedWalkFace) + acceleration_.capacity() * sizeof(Complex) +
+         face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(std::uint64_t);
 }
 
 double WalkSurface::energy(const WalkState& st) const {
@@ -215,9 +238,19 @@ inline double start_distance(const FaceView& F, int i, Complex p, unsigned mask)
 // pointing out by less than the band leaves the face by at most band * l = max(1e-12 l,
 // 64 eps D) before the next exit.
 // Whether the inward speed P of velocity v is within edge i's grazing band.
-inline bool grazing(const FaceView& F, int i, double P, Complex v) {
+// First against the surface's largest band (a bound of this one: x -> x * x * n rounds
+// monotonically, so P^2 above it is above the exact test's right side too), which decides
+// all but the near-grazing velocities without the edge's length and the face's diameter.
+// The exact test out of line: inlined three times into each exit search, the diameter's
+// two hypot calls cost the cached walk 5-10% (bench_walk) for a branch hardly ever taken.
+[[gnu::noinline, gnu::cold]] bool grazing_exact(const FaceView& F, int i, double P, double n) {
   const double band = grazing_band(F, i);
-  return P * P <= band * band * std::norm(v);
+  return P * P <= band * band * n;
+}
+[[gnu::always_inline]] inline bool grazing(const FaceView& F, int i, double P, Complex v) {
+  const double n = std::norm(v);
+  if (P * P > F.max_band * F.max_band * n) [[likely]] return false;
+  return grazing_exact(F, i, P, n);
 }
 // A root at t = 0 (we stand on edge i) counts as an exit only if the path heads out
 // through it beyond the grazing band, and never right after a vertex (the straightest
@@ -537,12 +570,8 @@ inline MotionBounds motion_bounds(const FaceView& F, double max_abs_omega, Compl
 
 // Inside this file a WalkState's face is a slot of the locality order (WalkSurface::
 // slot_of_face); the public entry points convert from and to the mesh's numbering.
-inline Index mesh_face(const WalkSurface& S, Index w) { return S.packed()[w].face; }
-inline WalkCrossing slot_crossing(const WalkSurface& S, Index h) {
-  const PackedWalkFace& p = S.packed()[h / 3];
-  const int i = int(h % 3);
-  return {Complex(p.rot[i][0], p.rot[i][1]), p.angle[i], p.twin[i]};
-}
+inline Index mesh_face(const WalkSurface& S, Index w) { return S.face_of_slot(w); }
+inline WalkCrossing slot_crossing(const WalkSurface& S, Index h) { return slot_crossing(S.packed(), h); }
 inline double slot_corner_angle(const WalkSurface& S, Index h) {
   return packed_corner_angle(view(S, h / 3), int(h % 3));
 }
@@ -676,7 +705,6 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     const char* q = reinterpret_cast<const char*>(base + t / 3);
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
-    __builtin_prefetch(q + 128);
     if (!with_axes) continue;
     // The frame axes of the same slot (48 bytes; what a sample's energy and 3D state read).
     const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
@@ -695,13 +723,14 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
   const Index t = p.twin[e];
   if (t == kInvalidIndex) return;
   const std::int64_t g = std::int64_t(t / 3);
+  const std::uint64_t ahead = S.packed_ahead()[w];
   for (int k = 0; k < 2; ++k) {
-    const std::int64_t d = ahead_offset(p.ahead, e, k);
+    const std::int64_t d = ahead_offset(ahead, e, k);
     if (d == kAheadNone) continue;
     const char* q = reinterpret_cast<const char*>(S.packed() + (g + d));
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
-    __builtin_prefetch(q + 128);
+    __builtin_prefetch(S.packed_ahead() + (g + d));  // read at that face's exit
   }
 }
 
@@ -760,9 +789,10 @@ FaceChange leave_face(const WalkSurface& S, WalkState& st, int e, const WalkOpti
   const FaceView G = view(S, twin / 3);
   const Complex from = G.corner((j + 1) % 3);
   st.position = from + lambda * (G.corner(j) - from);
-  st.velocity = Complex(P.rot[e][0], P.rot[e][1]) * st.velocity;
-  st.psi += P.angle[e];
-  st.holonomy += P.angle[e];
+  const PackedTransport x = packed_transport(P, e, *G.p, j, 3 * st.face + Index(e) < twin);
+  st.velocity = x.rotation * st.velocity;
+  st.psi += x.angle;
+  st.holonomy += x.angle;
   st.face = twin / 3;
   mask = 1u << j;
   return FaceChange::crossed_edge;

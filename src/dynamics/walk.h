@@ -21,10 +21,12 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <new>
+#include <numbers>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -144,30 +146,74 @@ struct WalkCrossing {
   Index twin;           // interior twin halfedge 3g + j, kInvalidIndex on the boundary
 };
 
-// What one face crossing reads, packed into three 64-byte cache lines per face (192 bytes;
-// docs/performance.md, "The walk's memory"): line 0 the exit search (the face's corners
-// (0,0), (c1x,0), (c2x,c2y) in its frame, the directions of edges 1 and 2, edge 0's being
-// (1,0), and omega), line 1 the crossing (transport rotations, twins in slot numbering,
-// the face's mesh index), line 2 the rest (rotation angles, 1/edge lengths, diameter, the
-// lookahead). Every value is the one the unpacked WalkFace / WalkCrossing hold, bit for bit.
-struct alignas(64) PackedWalkFace {
+// What one face crossing reads, packed into two 64-byte cache lines per face (128 bytes,
+// 128-byte aligned, so a record is one adjacent-line pair; docs/performance.md, "The walk's
+// memory"): line 0 the exit search (the face's corners (0,0), (c1x,0), (c2x,c2y) in its
+// frame, the directions of edges 1 and 2, edge 0's being (1,0), and omega), line 1 the
+// crossing (the edge transports, the twins in slot numbering, 1/length of edges 1 and 2;
+// edge 0's is 1/c1x, the same division build() made). Every value the walk reads is the
+// one the unpacked WalkFace / WalkCrossing hold, bit for bit.
+//
+// An interior edge's transport (rotation rho and its angle, docs/model.md section 5) is
+// stored once for its two halfedges, split between the two records, both of which a
+// crossing reads (the one it leaves and the one it enters): the halfedge with the lower
+// slot number (3 w + i) holds rho's real part and the high 32 bits of the angle's IEEE
+// bits, its twin rho's imaginary part and the low 32 bits, rho being the rotation from the
+// lower halfedge's face into its twin's. The other direction is conj(rho) and
+// conjugate_angle(angle), what build() has always stored there (packed_transport below).
+struct alignas(128) PackedWalkFace {
   double c1x, c2x, c2y;
   double d1x, d1y, d2x, d2y;
   double omega;
-  double rot[3][2];
+  double half[3];                  // per edge: Re rho (lower halfedge) or Im rho (its twin)
+  std::uint32_t angle_half[3];     // per edge: high (lower halfedge) or low 32 bits of the angle
   Index twin[3];  // slot halfedge 3w + j of the neighbour, kInvalidIndex on the boundary
-  Index face;     // the mesh's face index of this slot
-  double angle[3];
-  double inv_len[3];
-  double diameter;
-  // Where the path may go two faces on, for the prefetch only (walk.cpp): for each edge e
-  // the two other neighbours of the face across it, as 10-bit signed slot offsets from that
-  // face (bits 20 e + 10 k, k = 0, 1; -512: none or out of range; ~96% of the faces two
-  // crossings ahead on the wandering benchmark paths are in range). 1/omega is not stored:
-  // the exit search divides, bit for bit the value it used to read.
-  std::uint64_t ahead;
+  double inv_len1, inv_len2;       // 1 / length of edges 1 and 2
 };
-static_assert(sizeof(PackedWalkFace) == 192);
+static_assert(sizeof(PackedWalkFace) == 128);
+
+// principal_angle(conj(rho)) given a = principal_angle(rho), without a second atan2:
+// glibc's atan2 (and any that is odd in y, as IEEE 754 recommends) gives atan2(-y, x) =
+// -atan2(y, x) bit for bit, signed zeros included, so the two angles are negatives of each
+// other, except where principal_angle maps -pi to pi: both are pi there (atan2(+-0, x < 0)
+// = +-pi). A NaN (no finite input gives one) goes through atan2 again, for its sign bit.
+inline double conjugate_angle(double a, Complex back) {
+  if (a == std::numbers::pi) return a;
+  if (a != a) return principal_angle(back);
+  return -a;
+}
+
+// The transport of slot halfedge h = 3w + i (record f = w) into its twin t = 3u + j
+// (record g = u), from the two halves (see PackedWalkFace).
+struct PackedTransport {
+  Complex rotation;
+  double angle;
+};
+// Branch-free in `lower` (which a path meets at random): the other direction's rotation is
+// rho with the imaginary part's sign flipped (std::conj), its angle the stored one with the
+// sign flipped (conjugate_angle), except for pi and NaN, never met in practice.
+inline PackedTransport packed_transport(const PackedWalkFace& f, int i, const PackedWalkFace& g, int j, bool lower) {
+  const PackedWalkFace* lo = lower ? &f : &g;
+  const PackedWalkFace* hi = lower ? &g : &f;
+  const int il = lower ? i : j, ih = lower ? j : i;
+  const std::uint64_t bits = (std::uint64_t(lo->angle_half[il]) << 32) | hi->angle_half[ih];
+  const double re = lo->half[il], im = hi->half[ih];
+  double a;
+  std::memcpy(&a, &bits, sizeof a);
+  if (a == std::numbers::pi || a != a) [[unlikely]] {
+    const Complex rho(re, im), back = std::conj(rho);
+    return lower ? PackedTransport{rho, a} : PackedTransport{back, conjugate_angle(a, back)};
+  }
+  const std::uint64_t flip = std::uint64_t(!lower) << 63;
+  std::uint64_t im_bits;
+  std::memcpy(&im_bits, &im, sizeof im_bits);
+  im_bits ^= flip;
+  const std::uint64_t a_bits = bits ^ flip;
+  double im_out, a_out;
+  std::memcpy(&im_out, &im_bits, sizeof im_out);
+  std::memcpy(&a_out, &a_bits, sizeof a_out);
+  return {Complex(re, im_out), a_out};
+}
 
 // Everything the walk reads, precomputed once. The walk's own arrays are stored in a
 // locality order (faces along a Morton curve of their centroids, so that a face's
@@ -208,13 +254,22 @@ class WalkSurface {
 
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
   Index slot_of_face(Index f) const { return frames_.slot(f); }
-  Index face_of_slot(Index w) const { return packed_[w].face; }
+  Index face_of_slot(Index w) const { return face_of_slot_[w]; }
   // Bytes held by the walk's own arrays (not the mesh, field or frames).
   std::size_t memory_bytes() const;
 
   // Internal (walk.cpp): the packed records, in slot order.
   const PackedWalkFace* packed() const { return packed_.data(); }
   const Complex* packed_acceleration() const { return acceleration_.data(); }
+  // Where the path may go two faces on, for the prefetch only (walk.cpp), one word per
+  // slot: for each edge e the two other neighbours of the face across it, as 10-bit
+  // signed slot offsets from that face (bits 20 e + 10 k, k = 0, 1; -512: none or out of
+  // range; ~96% of the faces two crossings ahead on the wandering benchmark paths are in
+  // range). Beside the records, not in them: read at each exit, prefetched with them.
+  const std::uint64_t* packed_ahead() const { return ahead_.data(); }
+  // An upper bound of every edge's grazing band (walk.h, grazing_band): a velocity
+  // farther than it from an edge is outside the edge's band, which is then not computed.
+  double max_grazing_band() const { return max_band_; }
 
  private:
   const HalfedgeMesh* mesh_ = nullptr;
@@ -223,10 +278,13 @@ class WalkSurface {
   DiskParameters disk_;
   Vec3 gravity_;
   bool has_gravity_ = false;
-  std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;  // F records, 64-byte aligned, slot order
+  std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;  // F records, 128-byte aligned, slot order
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
+  std::vector<Index, UninitAllocator<Index>> face_of_slot_;  // F: the mesh face of each slot
+  std::vector<std::uint64_t, UninitAllocator<std::uint64_t>> ahead_;  // F, slot order
+  double max_band_ = 0;
 
-  // Fills PackedWalkFace::ahead from the twins (walk.cpp); the last step of build().
+  // Fills ahead_ from the twins (walk.cpp); the last step of build().
   void fill_lookahead();
 };
 

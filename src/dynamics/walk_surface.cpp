@@ -2,7 +2,9 @@
 // (docs/performance.md, "The walk's memory"). Kept apart from the walk loop (walk.cpp).
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -171,17 +173,6 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
   return o0 == a.data() ? std::move(a) : std::move(b);
 }
 
-// principal_angle of conj(rho), given a = principal_angle(rho), without a second atan2:
-// glibc's atan2 (and any that is odd in y, as IEEE 754 recommends) gives atan2(-y, x) =
-// -atan2(y, x) bit for bit, signed zeros included, so the two angles are negatives of each
-// other, except where principal_angle maps -pi to pi: both are pi there (atan2(+-0, x < 0)
-// = +-pi). A NaN (no finite input gives one) goes through atan2 again, for its sign bit.
-inline double conjugate_angle(double a, Complex back) {
-  if (a == std::numbers::pi) return a;
-  if (a != a) return principal_angle(back);
-  return -a;
-}
-
 }  // namespace
 
 WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
@@ -201,6 +192,8 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   s.packed_.reserve(nf);
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
+  resize_huge(s.face_of_slot_, nf);
+  resize_huge(s.ahead_, nf);  // written by fill_lookahead
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
   if (any_gravity) {
     reserve_huge(s.acceleration_, nf);
@@ -209,38 +202,46 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   s.frames_ = FaceFrames::with_unset_axes(mesh, morton_slots(mesh));
   if (nf > 0) advise_huge_pages(s.frames_.axes_of_slot(0), std::size_t(nf) * 6 * sizeof(double));
   PackedWalkFace* const packed = s.packed_.data();
+  Index* const face_of_slot = s.face_of_slot_.data();
   Complex* const acceleration = s.acceleration_.data();
   FaceFrames& frames = s.frames_;
   const Index* const slot = frames.slots().data();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
   // Pass 1, in the mesh's order (its arrays read in sequence, measured faster than the
-  // slots' order): the frames and the face's own geometry (corners, edges, omega, gravity).
+  // slots' order): the frames and the face's own geometry (corners, edges, omega, gravity),
+  // the twins in slot numbering, and the largest grazing band (a max: any order, the same).
+  std::atomic<std::uint64_t> max_band_bits{0};  // of a non-negative double: ordered as its bits
   for_blocks(nf, [&](Index begin, Index end) {
+    double block_band = 0;
     for (Index f = begin; f < end; ++f) {
       const Index ws = slot[f];
       const Triangle& t = tris[f];
       const FaceFrame fr = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
       frames.set_axes_of_slot(ws, fr.x_axis, fr.y_axis);
       PackedWalkFace& w = packed[ws];
-      w.face = f;
+      face_of_slot[ws] = f;
       const Complex* corner = fr.corner;
       w.c1x = corner[1].real();
       w.c2x = corner[2].real();
       w.c2y = corner[2].imag();
-      double diameter = 0;
+      double diameter = 0, inv_len[3];
       Complex dir[3];  // dir[0] is (1, 0) and not stored
       for (int i = 0; i < 3; ++i) {
         const Complex e = corner[(i + 1) % 3] - corner[i];
         // Edge 0 is (|e0|, +0): hypot(x, +-0) = |x| exactly (C Annex F), so no call.
         const double len = i == 0 ? e.real() : std::abs(e);
-        w.inv_len[i] = 1.0 / len;
+        inv_len[i] = 1.0 / len;
         if (i > 0) dir[i] = len > 0 ? e / len : Complex(0, 0);
         diameter = std::max(diameter, len);
       }
+      w.inv_len1 = inv_len[1], w.inv_len2 = inv_len[2];
       w.d1x = dir[1].real(), w.d1y = dir[1].imag();
       w.d2x = dir[2].real(), w.d2y = dir[2].imag();
-      w.diameter = diameter;
+      for (int i = 0; i < 3; ++i) {
+        const double band = std::max(1e-12, kEdgeDirectionNoise * diameter * inv_len[i]);
+        if (band > block_band) block_band = band;  // NaN (a zero-length edge): left out
+      }
       // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
       // where it is only used as a scale.
       w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
@@ -248,52 +249,61 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       // omega to 0 keeps 1/omega finite where it is used.
       if (std::abs(w.omega) < 1e-290) w.omega = 0;
       if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
-      // The crossings' inputs: the twin in slot numbering, and in rot[i] (until pass 2
-      // replaces it by the rotation) the edge vector projected onto this face's frame
-      // (FaceFrames::vector_to_2d), the edge being the one the transport takes for both
-      // faces, head minus tail of the edge's lower halfedge (halfedge 3f + i runs from
-      // corner i to corner i + 1: the same positions, subtracted in the same order).
       for (int i = 0; i < 3; ++i) {
-        const Index h = 3 * f + Index(i);
-        const Index tw = mesh.twin(h);
-        if (mesh.is_boundary_halfedge(tw)) {
-          w.rot[i][0] = 1.0, w.rot[i][1] = 0.0, w.angle[i] = 0.0, w.twin[i] = kInvalidIndex;
-          continue;
-        }
-        w.twin[i] = 3 * slot[tw / 3] + tw % 3;
-        const Vec3& a = pos[t[i]];
-        const Vec3& b = pos[t[(i + 1) % 3]];
-        const Vec3 edge = h < tw ? b - a : a - b;
-        w.rot[i][0] = dot(edge, fr.x_axis);
-        w.rot[i][1] = dot(edge, fr.y_axis);
+        const Index tw = mesh.twin(3 * f + Index(i));
+        w.half[i] = 0, w.angle_half[i] = 0;
+        w.twin[i] = mesh.is_boundary_halfedge(tw) ? kInvalidIndex : 3 * slot[tw / 3] + tw % 3;
       }
     }
+    std::uint64_t bits;
+    std::memcpy(&bits, &block_band, sizeof bits);
+    std::uint64_t seen = max_band_bits.load();
+    while (bits > seen && !max_band_bits.compare_exchange_weak(seen, bits)) {
+    }
   });
+  {
+    const std::uint64_t bits = max_band_bits.load();
+    std::memcpy(&s.max_band_, &bits, sizeof bits);
+  }
   // Pass 2, in slot order (the neighbours' records are near): the crossings, the
   // transport rotation of docs/model.md section 5 computed as FaceTransport::build
-  // computes it (same expressions, same bits), each interior edge once for both of its
-  // halfedges, by the face of its lower halfedge, which reads the two projections pass 1
-  // left and writes both records' rotation and angle (each field has one reader-writer).
+  // computes it (same expressions, same bits): each interior edge once, by the face of its
+  // lower halfedge in the mesh's numbering, from the edge vector (head minus tail of that
+  // halfedge) projected onto both faces' frames (FaceFrames::vector_to_2d). Its two halves
+  // (PackedWalkFace) go to both records (each field has one writer).
   for_blocks(nf, [&](Index begin, Index end) {
     for (Index ws = begin; ws < end; ++ws) {
       PackedWalkFace& w = packed[ws];
+      const Index f = face_of_slot[ws];
+      const Triangle& t = tris[f];
       for (int i = 0; i < 3; ++i) {
         const Index tw = w.twin[i];
         if (tw == kInvalidIndex) continue;
         const Index wg = tw / 3;
         const int j = int(tw % 3);
-        PackedWalkFace& u = packed[wg];
-        if (3 * u.face + Index(j) < 3 * w.face + Index(i)) continue;  // done from the twin's side
-        const Complex d_f{w.rot[i][0], w.rot[i][1]}, d_g{u.rot[j][0], u.rot[j][1]};
+        if (3 * face_of_slot[wg] + Index(j) < 3 * f + Index(i)) continue;  // done from the twin's side
+        const Vec3 edge = pos[t[(i + 1) % 3]] - pos[t[i]];
+        const Vec3* af = frames.axes_of_slot(ws);
+        const Vec3* ag = frames.axes_of_slot(wg);
+        const Complex d_f{dot(edge, af[0]), dot(edge, af[1])}, d_g{dot(edge, ag[0]), dot(edge, ag[1])};
         Complex rho = d_g * std::conj(d_f);
         const double r = std::abs(rho);
         rho = r > 0 ? rho / r : Complex{1.0, 0.0};
         const Complex back = std::conj(rho);
         const double angle = principal_angle(rho);
-        w.rot[i][0] = rho.real(), w.rot[i][1] = rho.imag();
-        w.angle[i] = angle;
-        u.rot[j][0] = back.real(), u.rot[j][1] = back.imag();
-        u.angle[j] = conjugate_angle(angle, back);
+        // Stored for the lower slot halfedge's direction: rho (and its angle) if that is
+        // this face's, else the twin's, conj(rho) and conjugate_angle (walk.h).
+        const bool lower = 3 * ws + Index(i) < tw;
+        const Complex canon = lower ? rho : back;
+        const double canon_angle = lower ? angle : conjugate_angle(angle, back);
+        std::uint64_t bits;
+        std::memcpy(&bits, &canon_angle, sizeof bits);
+        PackedWalkFace& u = packed[wg];
+        PackedWalkFace& L = lower ? w : u;
+        PackedWalkFace& H = lower ? u : w;
+        const int il = lower ? i : j, ih = lower ? j : i;
+        L.half[il] = canon.real(), L.angle_half[il] = std::uint32_t(bits >> 32);
+        H.half[ih] = canon.imag(), H.angle_half[ih] = std::uint32_t(bits);
       }
     }
   });
