@@ -200,6 +200,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
     s.acceleration_.resize(nf);  // a zero fill (std::vector<Complex>), on huge pages at least
   }
   s.frames_ = FaceFrames::with_unset_axes(mesh, morton_slots(mesh));
+  release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
   if (nf > 0) advise_huge_pages(s.frames_.axes_of_slot(0), std::size_t(nf) * 6 * sizeof(double));
   PackedWalkFace* const packed = s.packed_.data();
   Index* const face_of_slot = s.face_of_slot_.data();

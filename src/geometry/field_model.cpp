@@ -219,6 +219,11 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
     }
   });
   fm.total_flux_ = compensated_total(fm.face_flux_);
+  const std::size_t freed = sizeof(double) * (base.face_area.capacity() + base.angle_sum.capacity() +
+                                              base.angle_defect.capacity() + base.boundary_turning.capacity() +
+                                              base.barycentric_area.capacity());
+  base = AngleDefectAndArea{};
+  release_freed_memory(freed);  // before the caller's next big arrays (the walk's records)
   return fm;
 }
 

@@ -54,4 +54,18 @@ inline void keep_freed_memory_for_reuse() {
 #endif
 }
 
+// Gives the heap's free pages back to the kernel (glibc's malloc_trim) after a build has
+// freed `freed_bytes` of temporaries and before it writes large new arrays. Without it the
+// freed pages stay resident beside the new ones, adding to the peak: the heap keeps them
+// for reuse (keep_freed_memory_for_reuse), and blocks above 32 MB, the walk's records
+// among them, are always mapped afresh, never taken from them. `simulate` on 1.31M faces
+// peaked 35-40 MB higher so (docs/performance.md, "The walk's memory"). Below 16 MB of
+// temporaries, nothing (the trim walks the heap's free blocks: not worth it for small
+// builds repeated in a loop).
+inline void release_freed_memory([[maybe_unused]] std::size_t freed_bytes) {
+#if defined(__GLIBC__)
+  if (freed_bytes >= (std::size_t(16) << 20)) ::malloc_trim(0);
+#endif
+}
+
 }  // namespace gg
