@@ -404,7 +404,7 @@ py::dict field_model(const Mesh& m, const std::string& field, const std::string&
     f = build_field_model(m.mesh(), kind, sources);
   }
   const Index nf = m.mesh().num_faces();
-  std::vector<double> corners(f.corner_values().begin(), f.corner_values().end()), mean(nf);
+  std::vector<double> corners = f.corner_values(), mean(nf);
   for (Index i = 0; i < nf; ++i) mean[i] = f.face_mean(i);
   return py::dict("field"_a = to_string(kind), "constant_in_face"_a = f.constant_in_face(),
                   "corner_values"_a = adopt(std::move(corners), {py::ssize_t(nf), 3}), "face_mean"_a = adopt(std::move(mean)),

@@ -1,5 +1,6 @@
 // Field models of docs/model.md section 4: flux conservation (closed meshes and with
 // boundary), the P1 projection M k = mu, corner and interior values, the zero model.
+#include <array>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -154,6 +155,32 @@ TEST(FieldModel, GalerkinSolvesTheMassMatrixSystem) {
     // Corner values are the vertex k.
     for (Index f = 0; f < mesh.num_faces(); ++f)
       for (int i = 0; i < 3; ++i) EXPECT_EQ(fm.face_corners(f)[i], fm.vertex_values()[mesh.triangle(f)[i]]);
+  }
+}
+
+// The face model stores one value per face (the piecewise-constant models do): what it
+// reads back is what three stored corners gave, bit for bit. Checked against the linear
+// model's corners, which are the vertex K_v: the face value is their mean, each of the
+// three corners and corner_values() return it, face_mean is the mean of the three (the
+// same rounding as before), and the flux is the area times that mean.
+TEST(FieldModel, ConstantModelsReadThreeEqualCornersFromOneStoredValue) {
+  for (const auto& [name, mesh] : test_meshes()) {
+    const FieldModel face = FieldModel::build(mesh, FieldModelKind::face);
+    const FieldModel linear = FieldModel::build(mesh, FieldModelKind::linear);
+    const std::vector<double> all = face.corner_values(), all_linear = linear.corner_values();
+    ASSERT_EQ(all.size(), 3 * std::size_t(mesh.num_faces())) << name;
+    ASSERT_EQ(all_linear.size(), all.size()) << name;
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const std::array<double, 3> k = linear.face_corners(f), c = face.face_corners(f);
+      const double b = (k[0] + k[1] + k[2]) / 3.0;
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(c[i], b) << name << " face " << f;
+        EXPECT_EQ(all[3 * std::size_t(f) + i], b) << name << " face " << f;
+        EXPECT_EQ(all_linear[3 * std::size_t(f) + i], k[i]) << name << " face " << f;
+      }
+      EXPECT_EQ(face.face_mean(f), (b + b + b) / 3.0) << name;
+      EXPECT_EQ(face.field_at(f, 0.25, 0.5), b + 0.25 * (b - b) + 0.5 * (b - b)) << name;
+    }
   }
 }
 

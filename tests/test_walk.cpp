@@ -721,7 +721,7 @@ TEST(Walk, NumericalModelsMatchTheClosedFormWhereTheFieldIsConstant) {
     for (FieldModelKind kind : {FieldModelKind::linear, FieldModelKind::galerkin}) {
       Scene num(HalfedgeMesh::build(unit_icosphere(0)), kind, disk, g);
       for (Index f = 0; f < base.num_faces(); ++f) {
-        const double* c = num.field.face_corners(f);
+        const std::array<double, 3> c = num.field.face_corners(f);
         ASSERT_NEAR(c[0], exact.field.face_mean(f), 1e-12);
         ASSERT_NEAR(c[1], c[2], 1e-12);
       }

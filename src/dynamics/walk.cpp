@@ -529,12 +529,12 @@ struct OdeMotion {
 
   FaceView F;
   double len0, len2;           // edges 0 and 2
-  const double* corner_field;  // three corner values
+  std::array<double, 3> corner_field;  // three corner values
   double coupling;             // L / m
   Complex a, p0;
   Stepper stepper;
 
-  OdeMotion(const FaceView& face, const double* corners, double l_over_m, Complex accel, Complex start, Complex v0)
+  OdeMotion(const FaceView& face, const std::array<double, 3>& corners, double l_over_m, Complex accel, Complex start, Complex v0)
       : F(face), len0(face.edge_len(0)), len2(face.edge_len(2)), corner_field(corners), coupling(l_over_m), a(accel), p0(start),
         stepper(boost::numeric::odeint::make_dense_output(kTolerance, kTolerance,
                                                           boost::numeric::odeint::runge_kutta_dopri5<State>())) {
@@ -579,7 +579,7 @@ inline Index next_in_face(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
 inline Index prev_in_face(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
 double max_abs_omega(const WalkSurface& S, Index f) {
-  const double* c = S.field().face_corners(f);
+  const std::array<double, 3> c = S.field().face_corners(f);
   const double kmax = std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2])});
   return std::abs(S.disk().spin_momentum / S.disk().mass) * kmax;
 }
@@ -599,8 +599,7 @@ FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, dou
     return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
   }
   const Index f = mesh_face(S, st.face);
-  const double* corners = S.field().face_corners(f);
-  OdeMotion m(F, corners, S.disk().spin_momentum / S.disk().mass, a, st.position, st.velocity);
+  OdeMotion m(F, S.field().face_corners(f), S.disk().spin_momentum / S.disk().mass, a, st.position, st.velocity);
   const MotionBounds b = motion_bounds(F, max_abs_omega(S, f), st.velocity, a);
   return bracketed_exit(F, m, st.position, st.velocity, mask, b.acc, b.vmax, t_max);
 }

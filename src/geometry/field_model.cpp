@@ -122,12 +122,19 @@ std::vector<double> apply_p1_mass_matrix(const HalfedgeMesh& mesh, std::span<con
   return y;
 }
 
+std::vector<double> FieldModel::corner_values() const {
+  if (!constant_in_face()) return {values_.begin(), values_.end()};
+  std::vector<double> out(3 * values_.size());
+  for (std::size_t f = 0; f < values_.size(); ++f) out[3 * f] = out[3 * f + 1] = out[3 * f + 2] = values_[f];
+  return out;
+}
+
 FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux) {
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   if (flux.size() != nf) throw InputError("field model: one flux per face expected");
   FieldModel fm;
   fm.kind_ = kind;
-  fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
+  fm.values_.assign(nf, 0.0);  // constant in each face: one value per face
   fm.vertex_measure_.assign(nv, 0.0);
   fm.vertex_values_.assign(nv, 0.0);
   std::vector<double> vertex_area(nv, 0.0);
@@ -138,8 +145,7 @@ FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind k
     const Triangle& t = mesh.triangle(f);
     const double a = 0.5 * norm(cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]));
     const double b = a > 0 ? flux[f] / a : 0.0;
-    double* c = fm.corner_values_.data() + 3 * std::size_t(f);
-    c[0] = c[1] = c[2] = b;
+    fm.values_[f] = b;
     for (int i = 0; i < 3; ++i) {
       fm.vertex_measure_[t[i]] += flux[f] / 3;
       fm.vertex_values_[t[i]] += a * b;
@@ -162,7 +168,7 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
   FieldModel fm;
   fm.kind_ = kind;
   if (kind == FieldModelKind::vertex) {  // all curvature at the vertices
-    fm.corner_values_.assign(3 * std::size_t(nf), 0.0);
+    fm.values_.assign(nf, 0.0);
     fm.face_flux_.assign(nf, 0.0);
     fm.vertex_measure_.assign(nv, 0.0);
     fm.vertex_values_.assign(nv, 0.0);
@@ -194,26 +200,31 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
   } else {
     fm.vertex_values_ = std::move(k);
   }
-  fm.corner_values_.reserve(3 * std::size_t(nf));
-  advise_huge_pages(fm.corner_values_.data(), fm.corner_values_.capacity() * sizeof(double));
-  fm.corner_values_.resize(3 * std::size_t(nf));  // no fill: every value is written below
+  const bool per_face = fm.constant_in_face();  // face: one value per face
+  const std::size_t per = per_face ? 1 : 3;
+  fm.values_.reserve(per * nf);
+  advise_huge_pages(fm.values_.data(), fm.values_.capacity() * sizeof(double));
+  fm.values_.resize(per * nf);  // no fill: every value is written below
   fm.face_flux_.reserve(nf);
   advise_huge_pages(fm.face_flux_.data(), fm.face_flux_.capacity() * sizeof(double));
   fm.face_flux_.resize(nf);
   // Each face writes only its own values: any split into blocks gives the same bits.
   const double* const vertex_values = fm.vertex_values_.data();
   const double* const face_area = base.face_area.data();
-  double* const corners = fm.corner_values_.data();
+  double* const values = fm.values_.data();
   double* const face_flux = fm.face_flux_.data();
   const Triangle* const tris = mesh.triangles().data();
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 16384), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f < r.end(); ++f) {
       const Triangle& t = tris[f];
-      double* c = corners + 3 * std::size_t(f);
+      double c[3];
       for (int i = 0; i < 3; ++i) c[i] = vertex_values[t[i]];
-      if (kind == FieldModelKind::face) {
+      if (per_face) {
         const double b = (c[0] + c[1] + c[2]) / 3.0;  // B_f = Phi_f / A_f
         c[0] = c[1] = c[2] = b;
+        values[f] = b;
+      } else {
+        for (int i = 0; i < 3; ++i) values[3 * std::size_t(f) + i] = c[i];
       }
       face_flux[f] = face_area[f] * ((c[0] + c[1] + c[2]) / 3.0);  // A_f * face_mean(f)
     }

@@ -1,8 +1,9 @@
 // The field the disk feels, docs/model.md section 4: each vertex's holonomy Theta_v spread
-// over its faces, as one of four models selected by name. Every model is stored the same
-// way, for the walk's hot loop: three corner values per face in one flat array
-// (corner_values()[3 f + i] at corner i of face f), the field at barycentric (b0, b1, b2)
-// being b0 c0 + b1 c1 + b2 c2; for the piecewise-constant models the three are equal.
+// over its faces, as one of four models selected by name. Every model reads as three
+// corner values per face (face_corners(f), corner_values()[3 f + i] at corner i of face f),
+// the field at barycentric (b0, b1, b2) being b0 c0 + b1 c1 + b2 c2; for the
+// piecewise-constant models the three are equal, and stored once (one value per face: 16
+// bytes per face less; docs/performance.md, "The walk's memory").
 //
 //   face      B_f = Phi_f / A_f = mean of the corner K_v, constant in the face
 //   linear    barycentric interpolation of the corner K_v (same flux per face as face)
@@ -26,6 +27,7 @@
 // area-weighted mean of B_f over the faces at the vertex.
 #pragma once
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -73,22 +75,30 @@ class FieldModel {
 
   // --- hot-loop lookups --------------------------------------------------------------
   // The three corner values of face f.
-  const double* face_corners(Index f) const { return corner_values_.data() + 3 * std::size_t(f); }
+  std::array<double, 3> face_corners(Index f) const {
+    if (constant_in_face()) {
+      const double b = values_[f];
+      return {b, b, b};
+    }
+    const double* c = values_.data() + 3 * std::size_t(f);
+    return {c[0], c[1], c[2]};
+  }
   // The field at barycentric coordinates (1 - b1 - b2, b1, b2) of face f.
   double field_at(Index f, double b1, double b2) const {
-    const double* c = face_corners(f);
+    const std::array<double, 3> c = face_corners(f);
     return c[0] + b1 * (c[1] - c[0]) + b2 * (c[2] - c[0]);
   }
-  // Mean field of face f, Phi_f / A_f; the constant B_f for face and vertex.
+  // Mean field of face f, Phi_f / A_f; the constant B_f for face and vertex (the mean of
+  // its three equal corners, as it has always been computed: the same bits).
   double face_mean(Index f) const {
-    const double* c = face_corners(f);
+    const std::array<double, 3> c = face_corners(f);
     return (c[0] + c[1] + c[2]) / 3.0;
   }
   // Flux Phi_f = integral of the field over face f = A_f * face_mean(f).
   double flux(Index f) const { return face_flux_[f]; }
 
   // --- whole arrays ------------------------------------------------------------------
-  std::span<const double> corner_values() const { return corner_values_; }  // 3F
+  std::vector<double> corner_values() const;                                  // 3F (a copy)
   std::span<const double> face_flux() const { return face_flux_; }          // F
   // The vertex measure mu_v the model spreads (see above); zero for vertex.
   std::span<const double> vertex_measure() const { return vertex_measure_; }
@@ -104,7 +114,8 @@ class FieldModel {
  private:
   FieldModelKind kind_ = FieldModelKind::face;
   // The two face arrays are filled without a zero fill first (build(), in parallel blocks).
-  std::vector<double, UninitAllocator<double>> corner_values_;
+  // values_: F values (constant_in_face()) or 3F corner values.
+  std::vector<double, UninitAllocator<double>> values_;
   std::vector<double, UninitAllocator<double>> face_flux_;
   std::vector<double> vertex_measure_;
   std::vector<double> vertex_values_;
