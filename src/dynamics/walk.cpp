@@ -73,17 +73,12 @@ struct FaceView {
   }
   double edge_len(int i) const { return i == 0 ? p->c1x : std::abs(corner((i + 1) % 3) - corner(i)); }
   // The longest edge, as build() took it (the same lengths, the same max, in the same
-  // order); not stored: read only by the bracketed exits (twice per face: kept once
-  // computed) and the grazing band's exact test.
+  // order); not stored: read only by the bracketed exits and the grazing band's exact test.
   double diameter() const {
-    if (diameter_ < 0) {
-      double d = 0;
-      for (int i = 0; i < 3; ++i) d = std::max(d, edge_len(i));
-      diameter_ = d;
-    }
-    return diameter_;
+    double d = 0;
+    for (int i = 0; i < 3; ++i) d = std::max(d, edge_len(i));
+    return d;
   }
-  mutable double diameter_ = -1;
   double omega() const { return p->omega; }
   // 1 / omega as WalkSurface::build once stored it (the same division, the same bits;
   // infinite for omega = 0).
@@ -700,7 +695,7 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // __builtin_prefetch "pure" (ipa-pure-const) and deletes the calls to it, which it did to
 // every prefetch of walk() until issue 16's second pass (objdump showed no prefetcht0 in
 // gg::walk; the earlier measurements of "prefetching changes nothing" measured nothing).
-[[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w) {
+[[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
   const PackedWalkFace* base = S.packed();
   const PackedWalkFace& p = base[w];
   for (int i = 0; i < 3; ++i) {
@@ -709,6 +704,11 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     const char* q = reinterpret_cast<const char*>(base + t / 3);
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
+    if (!with_axes) continue;
+    // The frame axes of the same slot (48 bytes; what a sample's energy and 3D state read).
+    const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
+    __builtin_prefetch(a);
+    __builtin_prefetch(a + 47);
   }
 }
 
@@ -848,7 +848,7 @@ class WalkRun {
 
   // Returns false when the walk ended (a limit, trapped, stalled).
   [[gnu::always_inline]] bool exit(bool prefetch) {
-    if (prefetch) prefetch_neighbours(S_, st_.face);
+    if (prefetch) prefetch_neighbours(S_, st_.face, sink_ != nullptr);
     const double remaining = limits_.max_time - st_.t;
     const FaceExit x = find_exit(S_, st_, mask_, remaining);
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face

@@ -247,8 +247,7 @@ class WalkSurface {
   double vertex_angle_sum(Index v) const;
 
   // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
-  // The frames store no axes (FaceFrames::without_axes): each call recomputes the face's
-  // frame, the same bits stored axes held.
+  // The frames' axes are stored in the walk's locality order too (FaceFrames::slot).
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
