@@ -63,6 +63,35 @@ TEST(CliSimulate, JsonFieldsCsvHeaderAndNumbers) {
   }
 }
 
+// Without -o the walk makes no rows (SimulateObserver::wants_rows: their 3D states cost
+// cache misses on big meshes); the report is the same to the byte as with them, for every
+// field model, with and without gravity, samples and a boundary.
+TEST(CliSimulate, TheJsonIsTheSameWithAndWithoutThePathFile) {
+  const std::string sphere = generate("sphere:R=1", 3, "sphere_rows");
+  const std::string saddle = generate("saddle:c=1,size=1", 12, "saddle_rows");
+  const std::string csv = (test::scratch_dir("cli_simulate_rows") / "traj.csv").string();
+  int cases = 0;
+  for (const std::string field : {"face", "vertex", "linear", "galerkin"})
+    for (bool gravity : {false, true})
+      for (bool open : {false, true}) {
+        std::vector<std::string> args = {"simulate", open ? saddle : sphere, "--position",
+                                         open ? "0.1,0.2,0" : "0.2,0.3,0.93", "--velocity", "1,0.3,0",
+                                         "--mass", "1.5", "--spin-momentum", "0.7", "--field", field, "--time", "4",
+                                         "--json"};
+        if (gravity) args.insert(args.end(), {"--gravity", "0,0.2,-1"});
+        if (open) args.insert(args.end(), {"--boundary", "reflect", "--sample-dt", "0.1"});
+        const auto without = run_cli(args);
+        args.insert(args.end(), {"-o", csv});
+        const auto with = run_cli(args);
+        ASSERT_EQ(without.exit_code, 0) << without.err;
+        ASSERT_EQ(with.exit_code, 0) << with.err;
+        EXPECT_EQ(without.out, with.out) << field << (gravity ? " gravity" : "") << (open ? " saddle" : " sphere");
+        EXPECT_GT(nlohmann::json::parse(with.out)["crossings"].get<long>(), 3);
+        ++cases;
+      }
+  EXPECT_EQ(cases, 16);
+}
+
 TEST(CliSimulate, FlatMeshStraightLineStopsAtTheBoundary) {
   const std::string plane = generate("plane:size=1", 10, "plane");
   const auto r = run_cli({"simulate", plane, "--position", "0.1,-0.2,0.5", "--velocity", "1,1,3", "--mass", "1",

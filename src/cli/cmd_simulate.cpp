@@ -46,6 +46,8 @@ class SimulateOutput final : public report::SimulateObserver {
         wants_path_(wants_path), progress_(progress) {}
 
   bool wants_path() const override { return wants_path_; }
+  // Rows feed the output file and the progress line, nothing else.
+  bool wants_rows() const override { return wants_path_ || progress_; }
 
   void begin(const WalkLimits* limits) override {
     smooth_ = limits == nullptr;

@@ -709,6 +709,9 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
     __builtin_prefetch(a);
     __builtin_prefetch(a + 47);
+    // Its mesh face (a sample speaks the mesh's numbering): in the records until the
+    // record went to two lines, and a miss per crossing of `simulate` (5-8%) without this.
+    __builtin_prefetch(S.face_of_slot_data() + t / 3);
   }
 }
 

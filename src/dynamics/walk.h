@@ -255,6 +255,7 @@ class WalkSurface {
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
   Index slot_of_face(Index f) const { return frames_.slot(f); }
   Index face_of_slot(Index w) const { return face_of_slot_[w]; }
+  const Index* face_of_slot_data() const { return face_of_slot_.data(); }
   // Bytes held by the walk's own arrays (not the mesh, field or frames).
   std::size_t memory_bytes() const;
 

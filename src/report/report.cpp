@@ -48,7 +48,7 @@ constexpr double kMaxExpectedCrossings = 1e11;
 class ReportSink final : public WalkSampleSink {
  public:
   ReportSink(const WalkSurface& s, SimulatePath* path, SimulateObserver* observer)
-      : surface_(s), path_(path), observer_(observer) {}
+      : surface_(s), path_(path), observer_(observer && observer->wants_rows() ? observer : nullptr) {}
 
   void on_sample(const WalkSample& sample) override {
     const WalkState& st = sample.state;
