@@ -695,6 +695,24 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // __builtin_prefetch "pure" (ipa-pure-const) and deletes the calls to it, which it did to
 // every prefetch of walk() until issue 16's second pass (objdump showed no prefetcht0 in
 // gg::walk; the earlier measurements of "prefetching changes nothing" measured nothing).
+// What a sample reads of the neighbours (their frame axes, 48 bytes, for the 3D state and
+// the energy; their mesh face index, for the sample's numbering), with a listener only.
+// Out of line: inlined into the walk loop (the no-listener case too) it cost the face
+// model 10-15% (bench_walk), from the code around the untaken branch alone. The empty
+// asm keeps GCC from finding the function "pure" (see above) and deleting the call.
+[[gnu::noinline]] void prefetch_sample_data(const WalkSurface& S, const PackedWalkFace& p) {
+  for (int i = 0; i < 3; ++i) {
+    const Index t = p.twin[i];
+    if (t == kInvalidIndex) continue;
+    const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
+    const Index* f = S.face_of_slot_data() + t / 3;
+    __builtin_prefetch(a);
+    __builtin_prefetch(a + 47);
+    __builtin_prefetch(f);
+    asm volatile("" : : "r"(a), "r"(f));
+  }
+}
+
 [[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
   const PackedWalkFace* base = S.packed();
   const PackedWalkFace& p = base[w];
@@ -704,15 +722,8 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     const char* q = reinterpret_cast<const char*>(base + t / 3);
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
-    if (!with_axes) continue;
-    // The frame axes of the same slot (48 bytes; what a sample's energy and 3D state read).
-    const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
-    __builtin_prefetch(a);
-    __builtin_prefetch(a + 47);
-    // Its mesh face (a sample speaks the mesh's numbering): in the records until the
-    // record went to two lines, and a miss per crossing of `simulate` (5-8%) without this.
-    __builtin_prefetch(S.face_of_slot_data() + t / 3);
   }
+  if (with_axes) [[unlikely]] prefetch_sample_data(S, p);
 }
 
 // Leaving face w through edge e: the records two faces on (the face across e is already
