@@ -1,6 +1,7 @@
 // The floor under the walk out of cache (docs/performance.md, "Second pass"): the time of
-// one dependent read into an array of 192-byte records (the walk's PackedWalkFace size),
-// each naming the next at random, so that every read waits for the one before, as a
+// one dependent read into an array of 192-byte records (the walk's PackedWalkFace size
+// when this was written; 128 since the third pass, a miss of the same kind), each naming
+// the next at random, so that every read waits for the one before, as a
 // crossing waits for the record of its next face. Records on transparent huge pages as
 // the walk's are (io/huge_pages.h). Arguments: the number of records (1,280 and 20,480 fit
 // the caches; 1,310,720 is the level-8 meshes' 252 MB).
