@@ -3,7 +3,7 @@
 // corner values per face (face_corners(f), corner_values()[3 f + i] at corner i of face f),
 // the field at barycentric (b0, b1, b2) being b0 c0 + b1 c1 + b2 c2; for the
 // piecewise-constant models the three are equal, and stored once (one value per face: 16
-// bytes per face less; docs/performance.md, "The walk's memory").
+// bytes per face less; docs/performance.md, "Third pass").
 //
 //   face      B_f = Phi_f / A_f = mean of the corner K_v, constant in the face
 //   linear    barycentric interpolation of the corner K_v (same flux per face as face)
