@@ -7,6 +7,8 @@
 // mesh of ../shared/meshes.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -70,6 +72,47 @@ Vec3 random_point_in_face(const HalfedgeMesh& mesh, Index f, std::mt19937_64& rn
   const double s = w[0] + w[1] + w[2];
   const Triangle& t = mesh.triangle(f);
   return (w[0] * mesh.position(t[0]) + w[1] * mesh.position(t[1]) + w[2] * mesh.position(t[2])) / s;
+}
+
+// A sample's slot (WalkSample::slot) names the walk's slot of its face, and the energy
+// through it is the energy of its state, bit for bit: every sample of walks on closed and
+// open, regular and jittered meshes, with and without field and gravity (the energy reads
+// the state, not the field model: the closed-form models keep this quick).
+TEST(WalkSample, SlotAndEnergyThroughItAgreeWithTheState) {
+  std::mt19937_64 rng(91);
+  std::normal_distribution<double> n(0, 1);
+  std::size_t samples = 0;
+  for (const std::string spec : {"sphere:R=1", "torus:a=2,b=1", "saddle:c=1,size=1"})
+    for (bool irregular : {false, true})
+      for (FieldModelKind kind : {FieldModelKind::face, FieldModelKind::vertex})
+        for (bool gravity : {false, true}) {
+          Scene sc(generated(spec, 6, irregular, 3), kind, {1.2, 0.8, 0.6}, gravity ? Vec3{0.1, -0.2, -1} : Vec3{});
+          std::uniform_int_distribution<Index> face(0, sc.mesh.num_faces() - 1);
+          for (int trial = 0; trial < 3; ++trial) {
+            const Index f = face(rng);
+            const Vec3 p0 = random_point_in_face(sc.mesh, f, rng);
+            const Vec3 v0{n(rng), n(rng), n(rng)};
+            Recorder rec;
+            WalkOptions opt;
+            opt.sample_dt = 0.03;
+            opt.boundary = BoundaryPolicy::reflect;
+            WalkLimits lim;
+            lim.max_time = 1;
+            lim.max_crossings = 2000;
+            walk(sc.surface, start_state(sc.surface, p0, v0), lim, opt, &rec);
+            for (const WalkSample& s : rec.samples) {
+              ASSERT_EQ(s.slot, sc.surface.slot_of_face(s.state.face));
+              const double a = sc.surface.energy(s), b = sc.surface.energy(s.state);
+              ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << spec << " " << a << " " << b;
+              WalkSample unknown = s;
+              unknown.slot = kInvalidIndex;
+              const double c = sc.surface.energy(unknown);
+              ASSERT_EQ(std::memcmp(&c, &b, sizeof c), 0);
+              ++samples;
+            }
+          }
+        }
+  EXPECT_GT(samples, 2000u);
 }
 
 // ---------------------------------------------------------------------------------

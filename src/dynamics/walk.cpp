@@ -204,6 +204,15 @@ double WalkSurface::energy(const WalkState& st) const {
   return kinetic - disk_.mass * dot(gravity_, position_3d(st));
 }
 
+double WalkSurface::energy(const WalkSample& s) const {
+  if (s.slot == kInvalidIndex) return energy(s.state);
+  const WalkState& st = s.state;
+  const Vec3 v = frames_.vector_to_3d_in_slot(s.slot, st.velocity);
+  const double kinetic = 0.5 * disk_.mass * norm2(v);
+  if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
+  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, s.slot, st.position));
+}
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -905,7 +914,7 @@ class WalkRun {
 
  private:
   void emit(SampleKind kind, const WalkState& s) {
-    if (sink_) sink_->on_sample({kind, to_mesh_numbering(S_, s)});
+    if (sink_) sink_->on_sample({kind, to_mesh_numbering(S_, s), s.face});
   }
   bool finish(StopReason reason) {
     res_.final = to_mesh_numbering(S_, st_);

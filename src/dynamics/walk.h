@@ -101,6 +101,9 @@ enum class SampleKind { start, interval, crossing, vertex, boundary, end };
 struct WalkSample {
   SampleKind kind;
   WalkState state;
+  // The walk's slot of state.face (WalkSurface::slot_of_face), so that energy(sample)
+  // needs no lookup; kInvalidIndex: not known.
+  Index slot = kInvalidIndex;
 };
 // Receives samples; called from inside the walk (no buffering there).
 class WalkSampleSink {
@@ -251,6 +254,9 @@ class WalkSurface {
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
+  // The same for a sample of the walk, through its slot when it has one (the same bits;
+  // a sink that checks the energy at every crossing saves a scattered read per crossing).
+  double energy(const WalkSample& s) const;
 
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
   Index slot_of_face(Index f) const { return frames_.slot(f); }

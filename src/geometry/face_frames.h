@@ -122,6 +122,15 @@ class FaceFrames {
     const Axes& a = axes_[at(f)];
     return w.real() * a.x + w.imag() * a.y;
   }
+  // The same with the storage slot w of face f known (slot(f)): no lookup of the slot.
+  Vec3 to_3d(Index f, Index w, Complex p) const {
+    const Axes& a = axes_[w];
+    return origin(f) + p.real() * a.x + p.imag() * a.y;
+  }
+  Vec3 vector_to_3d_in_slot(Index w, Complex v) const {
+    const Axes& a = axes_[w];
+    return v.real() * a.x + v.imag() * a.y;
+  }
   Complex to_2d(Index f, const Vec3& p) const { return vector_to_2d(f, p - origin(f)); }
   Complex vector_to_2d(Index f, const Vec3& w) const {
     const Axes& a = axes_[at(f)];

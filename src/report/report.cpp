@@ -52,7 +52,7 @@ class ReportSink final : public WalkSampleSink {
 
   void on_sample(const WalkSample& sample) override {
     const WalkState& st = sample.state;
-    const double e = surface_.energy(st);
+    const double e = surface_.energy(sample);
     if (sample.kind == SampleKind::start) {
       energy_initial_ = e;
       // The scale of the relative energy error: the larger of |E0| and the initial
