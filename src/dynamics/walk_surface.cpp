@@ -1,8 +1,8 @@
 // WalkSurface::build: the walk's packed per-face records in their locality order
 // (docs/performance.md, "The walk's memory"). Kept apart from the walk loop (walk.cpp).
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
