@@ -195,22 +195,20 @@ std::size_t WalkSurface::memory_bytes() const {
          face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(std::uint64_t);
 }
 
-double WalkSurface::energy(const WalkState& st) const {
-  const Vec3 v = velocity_3d(st);
+// st.face in the mesh's numbering, w its slot (the frames' storage order).
+double WalkSurface::energy_in_slot(const WalkState& st, Index w) const {
+  const Vec3 v = frames_.vector_to_3d_in_slot(w, st.velocity);
   const double kinetic = 0.5 * disk_.mass * norm2(v);
   // Without gravity m g.x is a signed zero and kinetic - (+-0) is kinetic: the position
   // (two more memory reads per sample) is not needed for the same bits.
   if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
-  return kinetic - disk_.mass * dot(gravity_, position_3d(st));
+  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, w, st.position));
 }
 
+double WalkSurface::energy(const WalkState& st) const { return energy_in_slot(st, slot_of_face(st.face)); }
+
 double WalkSurface::energy(const WalkSample& s) const {
-  if (s.slot == kInvalidIndex) return energy(s.state);
-  const WalkState& st = s.state;
-  const Vec3 v = frames_.vector_to_3d_in_slot(s.slot, st.velocity);
-  const double kinetic = 0.5 * disk_.mass * norm2(v);
-  if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
-  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, s.slot, st.position));
+  return energy_in_slot(s.state, s.slot == kInvalidIndex ? slot_of_face(s.state.face) : s.slot);
 }
 
 namespace {
@@ -698,7 +696,7 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 }
 
 // The walk is memory-bound on large meshes (the next face's record is a cache miss):
-// start loading the three neighbours' records (three lines each) while the exit is being
+// start loading the three neighbours' records (two lines each) while the exit is being
 // computed.
 // The prefetch helpers must be always_inline: GCC 12 finds a function whose only effect is
 // __builtin_prefetch "pure" (ipa-pure-const) and deletes the calls to it, which it did to

@@ -114,14 +114,8 @@ class FaceFrames {
 
   // Frame coordinates -> 3D point / vector, and back (orthogonal projection onto the
   // face's plane for a 3D point or vector not in it).
-  Vec3 to_3d(Index f, Complex p) const {
-    const Axes& a = axes_[at(f)];
-    return origin(f) + p.real() * a.x + p.imag() * a.y;
-  }
-  Vec3 vector_to_3d(Index f, Complex w) const {
-    const Axes& a = axes_[at(f)];
-    return w.real() * a.x + w.imag() * a.y;
-  }
+  Vec3 to_3d(Index f, Complex p) const { return to_3d(f, at(f), p); }
+  Vec3 vector_to_3d(Index f, Complex w) const { return vector_to_3d_in_slot(at(f), w); }
   // The same with the storage slot w of face f known (slot(f)): no lookup of the slot.
   Vec3 to_3d(Index f, Index w, Complex p) const {
     const Axes& a = axes_[w];

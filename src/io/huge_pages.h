@@ -59,7 +59,7 @@ inline void keep_freed_memory_for_reuse() {
 // freed pages stay resident beside the new ones, adding to the peak: the heap keeps them
 // for reuse (keep_freed_memory_for_reuse), and blocks above 32 MB, the walk's records
 // among them, are always mapped afresh, never taken from them. `simulate` on 1.31M faces
-// peaked 35-40 MB higher so (docs/performance.md, "The walk's memory"). Below 16 MB of
+// peaked 35 MB higher so (docs/performance.md, "Third pass"). Below 16 MB of
 // temporaries, nothing (the trim walks the heap's free blocks: not worth it for small
 // builds repeated in a loop).
 inline void release_freed_memory([[maybe_unused]] std::size_t freed_bytes) {

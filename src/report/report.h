@@ -60,7 +60,7 @@ class SimulateObserver {
   virtual void row(const SimulateRow& row, SampleKind kind) = 0;
   // false: row() does nothing with rows (no file, no progress), and the mesh walk does not
   // make them (their 3D position and velocity are two to four cache misses per crossing
-  // on a big mesh: docs/performance.md, "The walk's memory"). Asked once, before begin().
+  // on a big mesh: docs/performance.md, "Third pass"). Asked once, before begin().
   virtual bool wants_rows() const { return true; }
   // After the last row, before the report is built.
   virtual void end() = 0;
