@@ -64,8 +64,6 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   const Index ni = 3 * nf;
   // The big arrays on huge pages (io/huge_pages.h): first-touching them page by page
   // was a fifth of loading a 1.31M-face mesh on the project's VM.
-  // tail_ is made after the twins, once a consumed table's corners and offsets are
-  // freed, so that the two never peak together (880 -> 757 MB at 10M faces).
   reserve_huge(m.twin_, ni + nb);
   reserve_huge(m.edge_halfedge_, ne);
   m.twin_.assign(ni + nb, kInvalidIndex);
@@ -84,7 +82,7 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   // Twins; a boundary halfedge for each edge with one face. Its tail is the interior
   // halfedge's head.
   std::vector<Index> boundary_out(nv, kInvalidIndex);  // outgoing boundary halfedge per vertex
-  std::vector<Index> boundary_tail(nb);                // tail of boundary halfedge ni + i
+  m.boundary_tail_.resize(nb);                        // tail of boundary halfedge ni + i
   Index next_b = ni;
   for (Index e = 0; e < ne; ++e) {
     const Index* c = et.corners.data() + et.offsets[e];
@@ -100,7 +98,7 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
       const Index b = next_b++;
       m.twin_[c[0]] = b;
       m.twin_[b] = c[0];
-      const Index tail = boundary_tail[b - ni] = corner_head(soup, c[0]);
+      const Index tail = m.boundary_tail_[b - ni] = corner_head(soup, c[0]);
       m.edge_[b] = e;
       Index& slot = boundary_out[tail];
       if (slot != kInvalidIndex)
@@ -113,15 +111,10 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
     std::vector<Index>().swap(owned->corners);
     std::vector<Index>().swap(owned->offsets);
   }
-  reserve_huge(m.tail_, ni + nb);
-  m.tail_.resize(ni + nb);
-  for (Index h = 0; h < ni; ++h) m.tail_[h] = corner_tail(soup, h);
-  for (Index i = 0; i < nb; ++i) m.tail_[ni + i] = boundary_tail[i];
-  std::vector<Index>().swap(boundary_tail);
   // Boundary loops: the boundary halfedge b = (u -> w) continues with the boundary
   // halfedge leaving w.
   for (Index b = ni; b < ni + nb; ++b) {
-    const Index w = m.tail_[m.twin_[b]];  // head of b is the interior twin's tail
+    const Index w = corner_tail(soup, m.twin_[b]);  // head of b is the interior twin's tail
     const Index n = boundary_out[w];
     m.boundary_next_[b - ni] = n;
     m.boundary_prev_[n - ni] = b;
@@ -133,7 +126,7 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   // One outgoing halfedge per vertex: the clockwise-most for boundary vertices.
   m.vertex_halfedge_.assign(nv, kInvalidIndex);
   for (Index h = 0; h < ni; ++h) {
-    const Index v = m.tail_[h];
+    const Index v = m.tail(h);
     if (m.vertex_halfedge_[v] == kInvalidIndex) m.vertex_halfedge_[v] = h;
   }
   for (Index v = 0; v < nv; ++v) {
@@ -145,7 +138,7 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   }
   // Every vertex must have a single fan: walking around it must meet all its corners.
   std::vector<Index> corner_count(nv, 0);
-  for (Index h = 0; h < ni; ++h) ++corner_count[m.tail_[h]];
+  for (Index h = 0; h < ni; ++h) ++corner_count[m.tail(h)];
   for (Index v = 0; v < nv; ++v) {
     if (m.vertex_halfedge_[v] == kInvalidIndex) continue;
     Index seen = 0;

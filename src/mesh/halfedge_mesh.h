@@ -49,8 +49,12 @@ class HalfedgeMesh {
   Index prev(Index h) const {
     return is_boundary_halfedge(h) ? boundary_prev_[h - 3 * num_faces()] : (h % 3 == 0 ? h + 2 : h - 1);
   }
-  Index tail(Index h) const { return tail_[h]; }
-  Index head(Index h) const { return tail_[twin_[h]]; }
+  // An interior halfedge's tail is its face's corner (the triangle array is read, not a
+  // copy of it: 12 bytes per face less); a boundary halfedge's is stored.
+  Index tail(Index h) const {
+    return is_boundary_halfedge(h) ? boundary_tail_[h - 3 * num_faces()] : triangles_[h / 3][h % 3];
+  }
+  Index head(Index h) const { return tail(twin_[h]); }
   Index edge(Index h) const { return edge_[h]; }
   // Corner i of face f: the halfedge leaving that corner.
   static Index halfedge(Index f, int i) { return 3 * f + Index(i); }
@@ -99,7 +103,7 @@ class HalfedgeMesh {
   std::vector<Vec3> positions_;
   std::vector<Triangle> triangles_;
   std::vector<Index> twin_;
-  std::vector<Index> tail_;
+  std::vector<Index> boundary_tail_;  // indexed by h - 3F
   std::vector<Index> edge_;
   std::vector<Index> boundary_next_, boundary_prev_;  // indexed by h - 3F
   std::vector<Index> edge_halfedge_;
