@@ -13,6 +13,16 @@ foreach(f mesh/repair.cpp mesh/validate.cpp reconstruction/jets.cpp)
 endforeach()
 list(REMOVE_ITEM GG_LIB_SOURCES ${GG_CGAL_SOURCES})
 add_library(gyrogauss_lib STATIC ${GG_LIB_SOURCES})
+# Unity batches where a build spends its time parsing the same headers again (CI has two
+# cores and two full builds: docs/robustness.md, "Rerunning the checks"); the modules with
+# hot loops (dynamics, geometry, mesh, io, reconstruction, smooth) stay one file per object, so
+# what the compiler inlines into them does not depend on the batching.
+set_target_properties(gyrogauss_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+foreach(f ${GG_LIB_SOURCES})
+  if(f MATCHES "/(dynamics|geometry|mesh|io|reconstruction|smooth)/")
+    set_source_files_properties(${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endforeach()
 if(GG_CGAL_SOURCES)
   add_library(gyrogauss_cgal OBJECT ${GG_CGAL_SOURCES})
   target_include_directories(gyrogauss_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -57,5 +67,8 @@ add_library(gyrogauss::gyrogauss ALIAS gyrogauss_shared)
 
 file(GLOB GG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(gyrogauss ${GG_CLI_SOURCES})
+# The command files all parse CLI11 and nlohmann/json: in batches of 8 the command line
+# compiles in a fifth of the time (two objects instead of 15).
+set_target_properties(gyrogauss PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 target_compile_options(gyrogauss PRIVATE -Wall -Wextra)
 target_link_libraries(gyrogauss PRIVATE gyrogauss_lib CLI11::CLI11 nlohmann_json::nlohmann_json)

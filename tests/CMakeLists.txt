@@ -3,6 +3,11 @@ include(GoogleTest)
 
 get_filename_component(GG_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 
+# The tests' own code at -O1 (after the build type's -O3, so it wins): it is the library
+# (src/, at -O3) that they time nothing of and exercise; their bodies compile 30% faster,
+# about a minute of the CI's build on two cores (docs/robustness.md, "Rerunning the checks").
+add_compile_options(-O1)
+
 add_library(gg_test_support STATIC support/test_support.cpp)
 target_include_directories(gg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gg_test_support PUBLIC gyrogauss_lib GTest::gtest)

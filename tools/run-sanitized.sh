@@ -33,15 +33,32 @@ fi
 
 failed=()
 start=$(date +%s)
-for t in "${tests[@]}"; do
-  exe="$build/tests/$t"
-  [[ -x $exe ]] || { echo "sanitize: $t not built"; failed+=("$t"); continue; }
+# The binaries run $jobs at a time (each its own log; the lines below in list order).
+run_one() {
+  local t=$1 exe="$build/tests/$1" t0
   t0=$(date +%s)
+  if [[ ! -x $exe ]]; then echo "not built" >"$build/$t.status"; return; fi
   if "$exe" --gtest_brief=1 >"$build/$t.log" 2>&1; then
-    echo "sanitize: $t ok ($(( $(date +%s) - t0 )) s)"
+    echo "ok ($(( $(date +%s) - t0 )) s)" >"$build/$t.status"
   else
-    echo "sanitize: $t FAILED (log: $build/$t.log)"; tail -40 "$build/$t.log"; failed+=("$t")
+    echo "FAILED" >"$build/$t.status"
   fi
+}
+running=0
+for t in "${tests[@]}"; do
+  rm -f "$build/$t.status"
+  run_one "$t" &
+  if (( ++running >= jobs )); then wait -n || true; running=$((running - 1)); fi
+done
+wait
+for t in "${tests[@]}"; do
+  status=$(cat "$build/$t.status" 2>/dev/null || echo "FAILED (no status)")
+  echo "sanitize: $t $status"
+  case $status in
+    ok*) ;;
+    FAILED*) echo "sanitize: log: $build/$t.log"; tail -40 "$build/$t.log"; failed+=("$t") ;;
+    *) failed+=("$t") ;;
+  esac
 done
 t0=$(date +%s)
 if /usr/bin/python3 tests/corpus/run_corpus.py --binary "$build/src/gyrogauss" --out "$build/corpus" >"$build/corpus.log" 2>&1; then

@@ -45,8 +45,6 @@ struct CompareArgs {
 };
 
 
-std::filesystem::path require_plot_tools() { return require_plot_script("plot_compare.py"); }
-
 void write_plot(const CompareArgs& a, const std::filesystem::path& script, const Surface& surface,
                 const HalfedgeMesh& mesh, const CompareResult& r) {
   const std::string traj = a.plot + ".trajectories.csv", surf = a.plot + ".mesh.csv";
@@ -114,7 +112,7 @@ int run_compare(const CompareArgs& a) {
   std::filesystem::path script;
   check_output_path(a.output, "-o");
   check_output_path(a.plot, "--plot");
-  if (!a.plot.empty()) script = require_plot_tools();
+  if (!a.plot.empty()) script = require_plot_script("plot_compare.py");
 
   LoadedMesh m;
   std::unique_ptr<ReconstructedSurface> reconstruction;

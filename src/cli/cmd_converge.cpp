@@ -42,8 +42,6 @@ struct ConvergeArgs {
 };
 
 
-std::filesystem::path require_plot_tools() { return require_plot_script("plot_converge.py"); }
-
 void write_csv(const std::string& path, const ConvergeResult& r) {
   std::ofstream out(path);
   if (!out) throw InputError("cannot write " + path);
@@ -94,7 +92,7 @@ int run_converge(const ConvergeArgs& a) {
   std::filesystem::path script;
   check_output_path(a.output, "-o");
   check_output_path(a.plot, "--plot");
-  if (!a.plot.empty()) script = require_plot_tools();
+  if (!a.plot.empty()) script = require_plot_script("plot_converge.py");
   if (isatty(STDERR_FILENO))
     o.progress = [](int k, int n, std::size_t faces) {
       std::fprintf(stderr, "\rconverge: level %d/%d (%zu faces)...   ", k + 1, n, faces);

@@ -24,14 +24,6 @@
 namespace gg {
 namespace {
 
-// A number for a message: %.6g, so that 1e-9 does not read "0.000000" (std::to_string).
-std::string message_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
-
 namespace odeint = boost::numeric::odeint;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 

@@ -21,13 +21,6 @@ namespace {
 // Most samples per track run_top_study accepts.
 constexpr double kMaxTopSamples = 1e6;
 
-// A number for a message: %.6g, so that 1e-9 does not read "0.000000" (std::to_string).
-std::string message_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
 // A lower bound for a message: the shortest of %.6g .. %.17g that is not below x, so that
 // giving the printed value passes the check it names.
 std::string message_bound(double x) {

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Runs gyrogauss on the bad-input corpus of make_corpus.py.
 
-    run_corpus.py --binary PATH --out DIR [--timeout SECONDS] [--filter SUBSTRING]
+    run_corpus.py --binary PATH --out DIR [--timeout SECONDS] [--filter SUBSTRING] [--jobs N]
 
-Generates the corpus into DIR (DIR/files, DIR/manifest.json; DIR/out is the scratch
-directory of the cases, emptied first), runs every case and prints one line per case:
+Generates the corpus into DIR (DIR/files, DIR/manifest.json; DIR/out/CASE/out is the
+scratch directory of each case, emptied first), runs every case (N at a time, default the number
+of CPUs; the lines keep the manifest's order) and prints one line per case:
 
     PASS           name
     FAIL           name: why (signal, hang, exit code, message, sanitizer report)
@@ -32,6 +33,7 @@ import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -82,6 +84,7 @@ def main():
     ap.add_argument("--out", required=True, help="directory for the corpus and the cases' scratch files")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per case (default 60)")
     ap.add_argument("--filter", default="", help="run only the cases whose name contains this")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="cases run at a time (default: CPUs)")
     args = ap.parse_args()
 
     binary = os.path.abspath(args.binary)
@@ -103,25 +106,30 @@ def main():
     failed, skipped, passed = [], [], 0
     width = max(len(c["name"]) for c in cases)
     total_start = time.monotonic()
-    for case in cases:
-        if args.filter and args.filter not in case["name"]:
-            continue
-        why, elapsed = run_case(case, binary, files, scratch, args.timeout)
-        if "known_bad" in case:
-            # Run anyway: say so when the program has been fixed, so the mark can go.
-            skipped.append(case["name"])
+    chosen = [c for c in cases if not args.filter or args.filter in c["name"]]
+
+    def run(case):  # each case in its own scratch directory: cases run side by side
+        own = os.path.join(scratch, case["name"], "out")  # named out: some messages are matched on it
+        os.makedirs(own)
+        return run_case(case, binary, files, own, args.timeout)
+
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        for case, (why, elapsed) in zip(chosen, pool.map(run, chosen)):
+            if "known_bad" in case:
+                # Run anyway: say so when the program has been fixed, so the mark can go.
+                skipped.append(case["name"])
+                if why is None:
+                    print("FIXED-known    %s: passes now; drop its known_bad mark (%s)" % (case["name"],
+                                                                                         case["known_bad"]), flush=True)
+                else:
+                    print("SKIPPED-known  %s: %s [today: %s]" % (case["name"], case["known_bad"], why), flush=True)
+                continue
             if why is None:
-                print("FIXED-known    %s: passes now; drop its known_bad mark (%s)" % (case["name"],
-                                                                                     case["known_bad"]), flush=True)
+                passed += 1
+                print("PASS           %-*s %6.2f s" % (width, case["name"], elapsed), flush=True)
             else:
-                print("SKIPPED-known  %s: %s [today: %s]" % (case["name"], case["known_bad"], why), flush=True)
-            continue
-        if why is None:
-            passed += 1
-            print("PASS           %-*s %6.2f s" % (width, case["name"], elapsed), flush=True)
-        else:
-            failed.append(case["name"])
-            print("FAIL           %s: %s" % (case["name"], why), flush=True)
+                failed.append(case["name"])
+                print("FAIL           %s: %s" % (case["name"], why), flush=True)
     print("%d passed, %d failed, %d skipped (known bad) in %.1f s" %
           (passed, len(failed), len(skipped), time.monotonic() - total_start))
     if failed:
