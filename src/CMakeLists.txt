@@ -23,6 +23,10 @@ foreach(f ${GG_LIB_SOURCES})
     set_source_files_properties(${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   endif()
 endforeach()
+# face_frame has an FMA clone (geometry/face_frames.cpp): no contraction of other
+# products there, so that both clones give the same bits.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/face_frames.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 if(GG_CGAL_SOURCES)
   add_library(gyrogauss_cgal OBJECT ${GG_CGAL_SOURCES})
   target_include_directories(gyrogauss_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,17 @@
 
 namespace gg {
 
+// Two clones, chosen once at load by the CPU (an ifunc): on a CPU with FMA the error-free
+// products' std::fma calls are single instructions instead of calls into libm (10% of the
+// walk's set-up on the 1.31M-face ellipsoid: docs/performance.md, "Set-up, second pass").
+// fma is correctly rounded either way, so both clones give the same bits; this file is
+// compiled with -ffp-contract=off (src/CMakeLists.txt) so that the FMA clone contracts
+// no other a * b + c. Not under AddressSanitizer: the clone's resolver runs while the
+// program is relocated, before the sanitizer's runtime is set up.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__) && \
+    !defined(__SANITIZE_ADDRESS__)
+[[gnu::target_clones("fma", "default")]]
+#endif
 FaceFrame face_frame(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
   const Vec3 e0 = p1 - p0;
   const Vec3 e2 = p2 - p0;
