@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -17,6 +19,7 @@
 
 #include "core/error.h"
 #include "geometry/face_frames.h"
+#include "geometry/face_geometry.h"  // cross_accurate, compiled here without FMA
 #include "geometry/holonomy.h"
 #include "geometry/transport.h"
 #include "geometry/vertex_connection.h"
@@ -352,6 +355,40 @@ TEST(FaceFrames, CornersReproduceTheTriangleAndFramesAreOrthonormal) {
       EXPECT_NEAR(fr.area(f), 0.5 * fr.corner(f, 1).real() * fr.corner(f, 2).imag(), 1e-15 * fr.area(f));
     }
   }
+}
+
+// face_frame has an FMA clone that the loader picks on a CPU with FMA (geometry/
+// face_frames.cpp). This file is compiled without FMA, so cross_accurate here calls libm's
+// fma: the normal, area and corner 2 built on it must equal the library's bit for bit,
+// on triangles where the error-free products matter (needles, far from the origin).
+TEST(FaceFrames, TheFmaCloneGivesTheBitsOfLibmFma) {
+  const bool fma = __builtin_cpu_supports("fma");
+  RecordProperty("cpu_has_fma", fma ? "yes (the FMA clone was tested)" : "no (the default clone)");
+  std::mt19937_64 rng(1616);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto point = [&](double scale) { return Vec3{u(rng), u(rng), u(rng)} * scale; };
+  const auto same = [](const Vec3& a, const Vec3& b) {
+    return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+           std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y) &&
+           std::bit_cast<std::uint64_t>(a.z) == std::bit_cast<std::uint64_t>(b.z);
+  };
+  int checked = 0;
+  for (int k = 0; k < 60000; ++k) {
+    const Vec3 offset = point(k % 3 == 0 ? 1e6 : 1.0);
+    const Vec3 p0 = offset + point(1), p1 = offset + point(1);
+    // A third of them needles: p2 within 1e-9 of the segment p0 p1.
+    const Vec3 p2 = k % 3 == 1 ? p0 + (p1 - p0) * (0.5 + 0.5 * u(rng)) + point(1e-9) : offset + point(1);
+    const FaceFrame fr = face_frame(p0, p1, p2);
+    const Vec3 c = cross_accurate(p0, p1, p2);
+    const double twice_area = norm(c), len0 = norm(p1 - p0);
+    if (!(twice_area > 0 && len0 > 0)) continue;
+    ASSERT_TRUE(same(fr.normal, c / twice_area)) << "triangle " << k;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(fr.area), std::bit_cast<std::uint64_t>(0.5 * twice_area)) << k;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(fr.corner[2].imag()), std::bit_cast<std::uint64_t>(twice_area / len0))
+        << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 59000);
 }
 
 // ---------------------------------------------------------------------------------
