@@ -156,6 +156,39 @@ void check_locator(const std::string& name, const HalfedgeMesh& mesh, int n, uns
   EXPECT_LE(different, int(pts.size()) / 1000) << different << " of " << pts.size() << " points";
 }
 
+// The scan skips faces whose bounding box is too far to be strictly closer
+// (locate.cpp): its answer must be the answer of computing every face, bit for bit.
+void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
+  SCOPED_TRACE(name);
+  const FaceFrames frames = FaceFrames::build(mesh);
+  for (const Vec3& p : query_points(mesh, n, seed)) {
+    MeshPoint all;
+    all.distance = std::numeric_limits<double>::infinity();
+    for (Index f = 0; f < mesh.num_faces(); ++f) {
+      const MeshPoint m = closest_point_on_face(frames, f, p);
+      if (m.distance < all.distance) all = m;
+    }
+    const MeshPoint scan = closest_point_on_mesh(frames, p);
+    ASSERT_EQ(scan.face, all.face);
+    ASSERT_TRUE(same_bits(scan.position, all.position) && same_bits(scan.point, all.point) &&
+                same_bits(scan.distance, all.distance));
+  }
+}
+
+TEST(ClosestPointOnMesh, TheScanThatSkipsFarFacesGivesTheAnswerOfEveryFace) {
+  check_scan_against_every_face("icosphere 3", HalfedgeMesh::build(unit_icosphere(3)), 400, 21);
+  check_scan_against_every_face("irregular torus", generated("torus:a=1,b=0.4", 24, true, 3), 400, 22);
+  check_scan_against_every_face("saddle (boundary)", generated("saddle", 20, true, 4), 400, 23);
+  check_scan_against_every_face("ellipsoid far from the origin",
+                                generated("ellipsoid:a=1e6,b=0.7e6,c=0.4e6", 3), 400, 24);
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::bundled_meshes_dir())) {
+    if (e.path().extension() != ".obj") continue;
+    check_scan_against_every_face(e.path().filename().string(), load_mesh(e.path()).mesh, 200, 30 + n++);
+  }
+  EXPECT_GE(n, 5);
+}
+
 TEST(MeshLocator, MatchesTheScanOnGeneratedMeshes) {
   check_locator("icosphere 3", HalfedgeMesh::build(unit_icosphere(3)), 600, 1);
   check_locator("irregular torus", generated("torus:a=1,b=0.4", 24, true, 3), 600, 2);

@@ -18,6 +18,31 @@ Complex closest_on_segment(Complex a, Complex b, Complex q) {
   const double s = std::clamp((std::conj(e) * (q - a)).real() / len2, 0.0, 1.0);
   return a + s * e;
 }
+
+// False only when face f cannot be strictly closer to p than `best` (a distance that
+// closest_point_on_face computed): the distance from p to the face's bounding box, a lower
+// bound of its distance, exceeds best by more than 1e-9 of the coordinates' scale there,
+// against a rounding of the computed distances of a few ulps of that scale. So the scan
+// that skips those faces keeps the first face at the smallest computed distance, the
+// answer of the scan that computes them all, bit for bit; it reads the three positions
+// instead of computing a frame (the skipped faces are all but a few on any mesh once the
+// scan has met a face near p).
+bool may_be_closer(const FaceFrames& frames, Index f, const Vec3& p, double best) {
+  if (!(best < std::numeric_limits<double>::infinity())) return true;
+  const Vec3 &a = frames.corner_position(f, 0), &b = frames.corner_position(f, 1), &c = frames.corner_position(f, 2);
+  double outside2 = 0, scale = 0;
+  const auto axis = [&](double q, double x, double y, double z) {
+    const double lo = std::min({x, y, z}), hi = std::max({x, y, z});
+    const double d = std::max({lo - q, q - hi, 0.0});
+    outside2 += d * d;
+    scale = std::max(scale, std::abs(q - x) + (hi - lo));
+  };
+  axis(p.x, a.x, b.x, c.x);
+  axis(p.y, a.y, b.y, c.y);
+  axis(p.z, a.z, b.z, c.z);
+  const double reach = best + 1e-9 * scale;
+  return !(outside2 > reach * reach);
+}
 }  // namespace
 
 MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p) {
@@ -54,6 +79,7 @@ MeshPoint closest_point_on_mesh(const FaceFrames& frames, const Vec3& p) {
   MeshPoint best;
   best.distance = std::numeric_limits<double>::infinity();
   for (Index f = 0; f < frames.num_faces(); ++f) {
+    if (!may_be_closer(frames, f, p, best.distance)) continue;
     const MeshPoint m = closest_point_on_face(frames, f, p);
     if (m.distance < best.distance) best = m;
   }

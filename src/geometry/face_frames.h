@@ -102,6 +102,8 @@ class FaceFrames {
   }
 
   const Vec3& origin(Index f) const { return pos_[tri_[f][0]]; }
+  // The mesh position of corner i of face f (corner 0 is the origin).
+  const Vec3& corner_position(Index f, int i) const { return pos_[tri_[f][i]]; }
   const Vec3& x_axis(Index f) const { return axes_[at(f)].x; }
   const Vec3& y_axis(Index f) const { return axes_[at(f)].y; }
   Vec3 normal(Index f) const { return frame(f).normal; }
