@@ -2,6 +2,10 @@
 // (closed, with boundary, several components, genus > 0) and on the shared meshes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -100,6 +104,44 @@ void check_invariants(const HalfedgeMesh& m, const TriangleSoup& soup) {
   }
 }
 
+// mesh_extent: the same values as mesh_info's, bit for bit; the box and the shortest and
+// longest edges also from the triangles directly (min and max are exact in any order),
+// the mean to 1e-12 (another summation order).
+void check_extent(const HalfedgeMesh& m) {
+  const MeshExtent x = mesh_extent(m);
+  const MeshInfo info = mesh_info(m);
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(bits(x.bbox_min[k]), bits(info.bbox_min[k]));
+    EXPECT_EQ(bits(x.bbox_max[k]), bits(info.bbox_max[k]));
+  }
+  EXPECT_EQ(bits(x.min_edge_length), bits(info.min_edge_length));
+  EXPECT_EQ(bits(x.mean_edge_length), bits(info.mean_edge_length));
+  EXPECT_EQ(bits(x.max_edge_length), bits(info.max_edge_length));
+  if (m.num_faces() == 0) return;
+  Vec3 lo = m.position(m.triangle(0)[0]), hi = lo;
+  double shortest = std::numeric_limits<double>::infinity(), longest = 0, sum = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangle(f);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3& p = m.position(t[i]);
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      const double len = norm(m.position(t[(i + 1) % 3]) - p);
+      shortest = std::min(shortest, len);
+      longest = std::max(longest, len);
+      // Each interior edge is seen from its two faces, a boundary edge from one.
+      sum += m.is_boundary_halfedge(m.twin(HalfedgeMesh::halfedge(f, i))) ? len : 0.5 * len;
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(x.bbox_min[k], lo[k]);
+    EXPECT_EQ(x.bbox_max[k], hi[k]);
+  }
+  EXPECT_EQ(x.min_edge_length, shortest);
+  EXPECT_EQ(x.max_edge_length, longest);
+  EXPECT_NEAR(x.mean_edge_length, sum / m.num_edges(), 1e-12 * x.mean_edge_length);
+}
+
 struct Case {
   const char* name;
   TriangleSoup soup;
@@ -126,6 +168,7 @@ TEST(HalfedgeMesh, InvariantsAndTopologyOnGeneratedSoups) {
       const TriangleSoup s = seed == 0 ? c.soup : shuffled(c.soup, seed);
       const HalfedgeMesh m = HalfedgeMesh::build(s);
       check_invariants(m, s);
+      check_extent(m);
       const MeshInfo info = mesh_info(m);
       EXPECT_EQ(info.euler_characteristic, c.chi);
       EXPECT_EQ(info.components.size(), c.components);
@@ -164,6 +207,7 @@ TEST(HalfedgeMesh, IsolatedVertexIsKeptOutsideComponents) {
   const MeshInfo info = mesh_info(m);
   EXPECT_EQ(info.isolated_vertices, 1u);
   EXPECT_EQ(info.euler_characteristic, 2);
+  check_extent(m);  // the isolated vertex (5, 5, 5) is not in the box
 }
 
 TEST(HalfedgeMesh, RefusesWhatItCannotRepresent) {
@@ -216,6 +260,7 @@ TEST(HalfedgeMesh, InvariantsOnSharedMeshes) {
     try {
       const LoadedMesh lm = load_mesh(path);
       check_invariants(lm.mesh, lm.mesh.soup());
+      check_extent(lm.mesh);
       ++built;
     } catch (const InputError&) {
       // Refused meshes are covered by the validation tests.

@@ -47,6 +47,55 @@ std::vector<std::vector<Index>> boundary_loops(const HalfedgeMesh& mesh) {
   return loops;
 }
 
+namespace {
+
+// The edge pass (lengths: sum, min, max, in edge order) and the vertex pass (the bounding
+// box of the used vertices, in vertex order) of mesh_info and mesh_extent, one loop each;
+// on_edge(h) and on_vertex(v) add what the caller counts per edge and per used vertex.
+template <class OnEdge, class OnVertex>
+MeshExtent extent_passes(const HalfedgeMesh& mesh, Index& isolated, OnEdge&& on_edge, OnVertex&& on_vertex) {
+  MeshExtent x;
+  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (Index e = 0; e < mesh.num_edges(); ++e) {
+    const Index h = mesh.edge_halfedge(e);
+    on_edge(h);
+    const double len = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
+    sum += len;
+    lo = std::min(lo, len);
+    hi = std::max(hi, len);
+  }
+  bool first = true;
+  for (Index v = 0; v < mesh.num_vertices(); ++v) {
+    if (mesh.is_isolated_vertex(v)) {
+      ++isolated;
+      continue;
+    }
+    on_vertex(v);
+    const Vec3& p = mesh.position(v);
+    if (first) {
+      x.bbox_min = x.bbox_max = p;
+      first = false;
+    }
+    for (int k = 0; k < 3; ++k) {
+      x.bbox_min[k] = std::min(x.bbox_min[k], p[k]);
+      x.bbox_max[k] = std::max(x.bbox_max[k], p[k]);
+    }
+  }
+  if (mesh.num_edges() > 0) {
+    x.min_edge_length = lo;
+    x.max_edge_length = hi;
+    x.mean_edge_length = sum / mesh.num_edges();
+  }
+  return x;
+}
+
+}  // namespace
+
+MeshExtent mesh_extent(const HalfedgeMesh& mesh) {
+  Index isolated = 0;
+  return extent_passes(mesh, isolated, [](Index) {}, [](Index) {});
+}
+
 MeshInfo mesh_info(const HalfedgeMesh& mesh) {
   MeshInfo info;
   info.vertices = mesh.num_vertices();
@@ -64,38 +113,24 @@ MeshInfo mesh_info(const HalfedgeMesh& mesh) {
     const double area = 0.5 * norm(cross(b - a, p - a));
     c.area += area;
   }
-  // Per edge and per vertex: the component counts, and (same order as always) the edge
-  // length sums and the bounding box, in one pass each. With one component (the common
-  // case) the counts need no component lookup.
+  // Per edge and per vertex: the component counts, with the lengths and the bounding box
+  // (extent_passes). With one component (the common case) the counts need no lookup.
   const bool single = fc.count == 1;
-  double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (Index e = 0; e < mesh.num_edges(); ++e) {
-    const Index h = mesh.edge_halfedge(e);
-    if (!single) ++info.components[fc.component[mesh.face(h)]].edges;
-    const double len = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-    sum += len;
-    lo = std::min(lo, len);
-    hi = std::max(hi, len);
-  }
+  const MeshExtent x = extent_passes(
+      mesh, info.isolated_vertices,
+      [&](Index h) {
+        if (!single) ++info.components[fc.component[mesh.face(h)]].edges;
+      },
+      [&](Index v) {
+        if (!single) ++info.components[fc.component[mesh.face(mesh.vertex_halfedge(v))]].vertices;
+        else ++info.components[0].vertices;
+      });
   if (single) info.components[0].edges = mesh.num_edges();
-  bool first = true;
-  for (Index v = 0; v < mesh.num_vertices(); ++v) {
-    if (mesh.is_isolated_vertex(v)) {
-      ++info.isolated_vertices;
-      continue;
-    }
-    if (!single) ++info.components[fc.component[mesh.face(mesh.vertex_halfedge(v))]].vertices;
-    else ++info.components[0].vertices;
-    const Vec3& p = mesh.position(v);
-    if (first) {
-      info.bbox_min = info.bbox_max = p;
-      first = false;
-    }
-    for (int k = 0; k < 3; ++k) {
-      info.bbox_min[k] = std::min(info.bbox_min[k], p[k]);
-      info.bbox_max[k] = std::max(info.bbox_max[k], p[k]);
-    }
-  }
+  info.bbox_min = x.bbox_min;
+  info.bbox_max = x.bbox_max;
+  info.min_edge_length = x.min_edge_length;
+  info.mean_edge_length = x.mean_edge_length;
+  info.max_edge_length = x.max_edge_length;
   for (const auto& loop : boundary_loops(mesh))
     ++info.components[fc.component[mesh.face(mesh.twin(loop.front()))]].boundary_loops;
 
@@ -110,12 +145,6 @@ MeshInfo mesh_info(const HalfedgeMesh& mesh) {
     info.area += c.area;
   }
   info.closed = info.boundary_edges == 0 && info.faces > 0;
-
-  if (mesh.num_edges() > 0) {
-    info.min_edge_length = lo;
-    info.max_edge_length = hi;
-    info.mean_edge_length = sum / mesh.num_edges();
-  }
   return info;
 }
 

@@ -46,4 +46,13 @@ std::vector<std::vector<Index>> boundary_loops(const HalfedgeMesh& mesh);
 
 MeshInfo mesh_info(const HalfedgeMesh& mesh);
 
+// The size facts alone (the same values as mesh_info's, bit for bit), without the
+// components, areas and boundary loops: for a caller that needs only the scale of a mesh
+// (simulate's start and crossing guards).
+struct MeshExtent {
+  double min_edge_length = 0, mean_edge_length = 0, max_edge_length = 0;
+  Vec3 bbox_min, bbox_max;
+};
+MeshExtent mesh_extent(const HalfedgeMesh& mesh);
+
 }  // namespace gg

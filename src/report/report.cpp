@@ -117,7 +117,7 @@ std::string simulate_json(const SimulateSummary& s) {
 }
 
 SimulateReport simulate_smooth(const HalfedgeMesh& mesh, const SimulateRequest& a) {
-  const MeshInfo info = mesh_info(mesh);
+  const MeshExtent info = mesh_extent(mesh);
   const double diagonal = norm(info.bbox_max - info.bbox_min);
   // A path of more than 1e5 bounding-box diagonals is refused (the smooth integrator runs
   // at ~1e4-1e5 steps per second on S_h: about a minute per 1e3 diagonals).
@@ -290,7 +290,7 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   sources.jets = a.jets;
   sources.reference = reference.get();
 
-  const MeshInfo info = mesh_info(mesh);
+  const MeshExtent info = mesh_extent(mesh);  // the scale for the guards below
   const FieldModel field = build_field_model(mesh, kind, sources);
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
   const WalkSurface surface = WalkSurface::build(mesh, field, disk, a.gravity);
