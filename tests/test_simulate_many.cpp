@@ -158,10 +158,10 @@ void check_locator(const std::string& name, const HalfedgeMesh& mesh, int n, uns
 
 // The scan skips faces whose bounding box is too far to be strictly closer
 // (locate.cpp): its answer must be the answer of computing every face, bit for bit.
-void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
+void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, const std::vector<Vec3>& points) {
   SCOPED_TRACE(name);
   const FaceFrames frames = FaceFrames::build(mesh);
-  for (const Vec3& p : query_points(mesh, n, seed)) {
+  for (const Vec3& p : points) {
     MeshPoint all;
     all.distance = std::numeric_limits<double>::infinity();
     for (Index f = 0; f < mesh.num_faces(); ++f) {
@@ -169,10 +169,14 @@ void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& 
       if (m.distance < all.distance) all = m;
     }
     const MeshPoint scan = closest_point_on_mesh(frames, p);
-    ASSERT_EQ(scan.face, all.face);
+    ASSERT_EQ(scan.face, all.face) << "point " << p.x << ", " << p.y << ", " << p.z;
     ASSERT_TRUE(same_bits(scan.position, all.position) && same_bits(scan.point, all.point) &&
                 same_bits(scan.distance, all.distance));
   }
+}
+
+void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
+  check_scan_against_every_face(name, mesh, query_points(mesh, n, seed));
 }
 
 TEST(ClosestPointOnMesh, TheScanThatSkipsFarFacesGivesTheAnswerOfEveryFace) {
@@ -187,6 +191,21 @@ TEST(ClosestPointOnMesh, TheScanThatSkipsFarFacesGivesTheAnswerOfEveryFace) {
     check_scan_against_every_face(e.path().filename().string(), load_mesh(e.path()).mesh, 200, 30 + n++);
   }
   EXPECT_GE(n, 5);
+}
+
+// A face of zero area, which loading refuses but HalfedgeMesh::build takes: its frame has
+// no normal and its computed distance leaves out the offset across its line (0 for a point
+// above the segment), so a box bound must not skip it. Faces A B D, then B A C with C on
+// A B (flat), A E C and E B C.
+TEST(ClosestPointOnMesh, TheScanNeverSkipsAFaceOfZeroArea) {
+  TriangleSoup soup;
+  soup.positions = {{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, -1, 0}};  // A B C D E
+  soup.triangles = {{0, 1, 3}, {1, 0, 2}, {0, 4, 2}, {4, 1, 2}};
+  const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+  std::vector<Vec3> points = query_points(mesh, 100, 40);
+  for (double z : {0.5, 0.01, -2.0})
+    for (double y : {0.3, -0.3, 0.9}) points.push_back({1.0, y, z});
+  check_scan_against_every_face("a face of zero area", mesh, points);
 }
 
 TEST(MeshLocator, MatchesTheScanOnGeneratedMeshes) {

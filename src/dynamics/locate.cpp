@@ -26,7 +26,7 @@ Complex closest_on_segment(Complex a, Complex b, Complex q) {
 // that skips those faces keeps the first face at the smallest computed distance, the
 // answer of the scan that computes them all, bit for bit; it reads the three positions
 // instead of computing a frame (the skipped faces are all but a few on any mesh once the
-// scan has met a face near p).
+// scan has met a face near p), and a cross product.
 bool may_be_closer(const FaceFrames& frames, Index f, const Vec3& p, double best) {
   if (!(best < std::numeric_limits<double>::infinity())) return true;
   const Vec3 &a = frames.corner_position(f, 0), &b = frames.corner_position(f, 1), &c = frames.corner_position(f, 2);
@@ -41,7 +41,14 @@ bool may_be_closer(const FaceFrames& frames, Index f, const Vec3& p, double best
   axis(p.y, a.y, b.y, c.y);
   axis(p.z, a.z, b.z, c.z);
   const double reach = best + 1e-9 * scale;
-  return !(outside2 > reach * reach);
+  if (!(outside2 > reach * reach)) return true;
+  // A face of zero area (loading refuses them, validate.h; a mesh built directly may have
+  // them) has a frame without a normal, and closest_point_on_face's distance to it leaves
+  // out the offset across its line: it can be below the box's bound. Such faces, and any
+  // within 1e-10 of flat by this plain arithmetic (exactly flat ones round to far below
+  // it), are never skipped.
+  const Vec3 u = b - a, v = c - a;
+  return norm2(cross(u, v)) <= 1e-20 * norm2(u) * norm2(v);
 }
 }  // namespace
 
