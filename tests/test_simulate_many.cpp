@@ -3,6 +3,7 @@
 //   - MeshLocator against the scan of every face (closest_point_on_mesh over FaceFrames):
 //     the same face and the same bits, on random points near and on several meshes
 //     (generated, bundled, ../shared/meshes), at vertices and edge midpoints (exact ties);
+//     and that scan, which skips faces too far to be closer, against every face computed;
 //   - simulate_many against a loop of single walk() calls from start_state (the scan), bit
 //     for bit, field by field, on several meshes and field models, with and without gravity
 //     and boundaries;
@@ -131,31 +132,6 @@ bool share_a_vertex(const HalfedgeMesh& m, Index f, Index g) {
   return false;
 }
 
-// The locator against the scan on one mesh. The documented exception (locate.h): two
-// faces that share no vertex within rounding of the same distance; counted, and must be
-// rare.
-void check_locator(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
-  SCOPED_TRACE(name);
-  const FaceFrames frames = FaceFrames::build(mesh);
-  const MeshLocator loc = MeshLocator::build(mesh);
-  const std::vector<Vec3> pts = query_points(mesh, n, seed);
-  int different = 0;
-  for (const Vec3& p : pts) {
-    const MeshPoint scan = closest_point_on_mesh(frames, p);
-    const MeshPoint fast = loc.closest_point(frames, p);
-    if (fast.face == scan.face) {
-      ASSERT_TRUE(same_bits(fast.position, scan.position) && same_bits(fast.point, scan.point) &&
-                  same_bits(fast.distance, scan.distance))
-          << "face " << scan.face;
-      continue;
-    }
-    ++different;
-    EXPECT_FALSE(share_a_vertex(mesh, fast.face, scan.face)) << fast.face << " vs " << scan.face;
-    EXPECT_NEAR(fast.distance, scan.distance, 1e-13 * (norm(p) + scan.distance + 1)) << fast.face << " vs " << scan.face;
-  }
-  EXPECT_LE(different, int(pts.size()) / 1000) << different << " of " << pts.size() << " points";
-}
-
 // The scan skips faces whose bounding box is too far to be strictly closer
 // (locate.cpp): its answer must be the answer of computing every face, bit for bit.
 void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, const std::vector<Vec3>& points) {
@@ -175,22 +151,31 @@ void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& 
   }
 }
 
-void check_scan_against_every_face(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
-  check_scan_against_every_face(name, mesh, query_points(mesh, n, seed));
-}
-
-TEST(ClosestPointOnMesh, TheScanThatSkipsFarFacesGivesTheAnswerOfEveryFace) {
-  check_scan_against_every_face("icosphere 3", HalfedgeMesh::build(unit_icosphere(3)), 400, 21);
-  check_scan_against_every_face("irregular torus", generated("torus:a=1,b=0.4", 24, true, 3), 400, 22);
-  check_scan_against_every_face("saddle (boundary)", generated("saddle", 20, true, 4), 400, 23);
-  check_scan_against_every_face("ellipsoid far from the origin",
-                                generated("ellipsoid:a=1e6,b=0.7e6,c=0.4e6", 3), 400, 24);
-  int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::bundled_meshes_dir())) {
-    if (e.path().extension() != ".obj") continue;
-    check_scan_against_every_face(e.path().filename().string(), load_mesh(e.path()).mesh, 200, 30 + n++);
+// The locator against the scan on one mesh (and the scan against every face computed).
+// The documented exception (locate.h): two
+// faces that share no vertex within rounding of the same distance; counted, and must be
+// rare.
+void check_locator(const std::string& name, const HalfedgeMesh& mesh, int n, unsigned seed) {
+  SCOPED_TRACE(name);
+  const FaceFrames frames = FaceFrames::build(mesh);
+  const MeshLocator loc = MeshLocator::build(mesh);
+  const std::vector<Vec3> pts = query_points(mesh, n, seed);
+  check_scan_against_every_face(name, mesh, pts);  // the scan itself, first
+  int different = 0;
+  for (const Vec3& p : pts) {
+    const MeshPoint scan = closest_point_on_mesh(frames, p);
+    const MeshPoint fast = loc.closest_point(frames, p);
+    if (fast.face == scan.face) {
+      ASSERT_TRUE(same_bits(fast.position, scan.position) && same_bits(fast.point, scan.point) &&
+                  same_bits(fast.distance, scan.distance))
+          << "face " << scan.face;
+      continue;
+    }
+    ++different;
+    EXPECT_FALSE(share_a_vertex(mesh, fast.face, scan.face)) << fast.face << " vs " << scan.face;
+    EXPECT_NEAR(fast.distance, scan.distance, 1e-13 * (norm(p) + scan.distance + 1)) << fast.face << " vs " << scan.face;
   }
-  EXPECT_GE(n, 5);
+  EXPECT_LE(different, int(pts.size()) / 1000) << different << " of " << pts.size() << " points";
 }
 
 // A face of zero area, which loading refuses but HalfedgeMesh::build takes: its frame has
@@ -213,6 +198,7 @@ TEST(MeshLocator, MatchesTheScanOnGeneratedMeshes) {
   check_locator("irregular torus", generated("torus:a=1,b=0.4", 24, true, 3), 600, 2);
   check_locator("saddle (boundary)", generated("saddle", 20, true, 4), 600, 3);
   check_locator("ellipsoid", generated("ellipsoid:a=1,b=0.7,c=0.4", 3), 600, 4);
+  check_locator("ellipsoid far from the origin", generated("ellipsoid:a=1e6,b=0.7e6,c=0.4e6", 3), 300, 5);
 }
 
 TEST(MeshLocator, MatchesTheScanOnBundledMeshes) {
