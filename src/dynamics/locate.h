@@ -39,7 +39,10 @@ struct MeshPoint {
 // Closest point on triangle f (its 2D frame) to the 3D point p.
 MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p);
 // Closest point on the whole mesh; the lowest face index on ties. Throws InputError for
-// a non-finite point or a mesh without faces.
+// a non-finite point or a mesh without faces. Faces that cannot be strictly closer than
+// the best so far (their bounding box farther by more than the distances' rounding; never
+// a face of zero area) are skipped, with the answer of computing every face, bit for bit
+// (locate.cpp; tests/test_simulate_many.cpp checks it).
 MeshPoint closest_point_on_mesh(const FaceFrames& frames, const Vec3& p);
 
 // The spatial index for many queries (see the top of this file). Keeps a reference to the
