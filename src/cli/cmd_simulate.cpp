@@ -41,15 +41,16 @@ struct SimulateArgs {
 class SimulateOutput final : public report::SimulateObserver {
  public:
   SimulateOutput(view::PathOutputs& outputs, const HalfedgeMesh& mesh, std::string title, std::string field,
-                 bool wants_path, bool progress)
+                 bool wants_path, bool progress, StageLine& stage)
       : outputs_(outputs), mesh_(mesh), title_(std::move(title)), field_(std::move(field)),
-        wants_path_(wants_path), progress_(progress) {}
+        wants_path_(wants_path), progress_(progress), stage_(stage) {}
 
   bool wants_path() const override { return wants_path_; }
   // Rows feed the output file and the progress line, nothing else.
   bool wants_rows() const override { return wants_path_ || progress_; }
 
   void begin(const WalkLimits* limits) override {
+    stage_.clear();  // the set-up is done: the walk's own progress line follows
     smooth_ = limits == nullptr;
     csv_ = outputs_.open();  // -o (.csv, .vtk, .ply) and --html; on a throw later, outputs closes it
     if (smooth_) return;
@@ -95,6 +96,7 @@ class SimulateOutput final : public report::SimulateObserver {
   const HalfedgeMesh& mesh_;
   std::string title_, field_;
   bool wants_path_, progress_, smooth_ = false;
+  StageLine& stage_;
   std::FILE* csv_ = nullptr;
   double t_end_ = 0;
   std::uint64_t n_end_ = 0;
@@ -120,11 +122,16 @@ int run_simulate(const SimulateArgs& a) {
   check_output_path(a.html, "--html");
   view::PathOutputs outputs(a.output, a.html);  // the format of -o, three.js for --html
 
-  const LoadedMesh m = load_mesh_args(a.mesh);
+  // On a terminal, the set-up's stages on one transient line (seconds on a mesh of 10M
+  // faces), then the walk's progress line; erased before any message (StageLine).
+  StageLine stage;
+  const LoadedMesh m = load_mesh_args(a.mesh, &stage);
   SimulateOutput output(outputs, m.mesh, a.mesh.path, to_string(parse_field_model_kind(q.field)),
-                        !a.output.empty() || !a.html.empty(), isatty(2) != 0);
+                        !a.output.empty() || !a.html.empty(), isatty(2) != 0, stage);
   q.observer = &output;
+  stage.show("setting up the walk on " + std::to_string(m.mesh.num_faces()) + " faces...");
   const report::SimulateReport r = report::simulate(m.mesh, q);
+  stage.clear();
   const report::SimulateSummary& s = r.summary;
   if (a.json) {
     print_json(nlohmann::json::parse(r.json));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -32,11 +33,29 @@ void add_mesh_args(CLI::App* sub, MeshArgs& args) {
           "", "EPS >= 0"));
 }
 
-LoadedMesh load_mesh_args(const MeshArgs& args) {
+StageLine::StageLine() : on_(isatty(STDERR_FILENO) != 0) {}
+
+void StageLine::show(const std::string& text) {
+  if (!on_) return;
+  std::fprintf(stderr, "\r%s\033[K", text.c_str());  // \033[K: erase the rest of the line
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void StageLine::clear() {
+  if (!shown_) return;
+  std::fprintf(stderr, "\r\033[K");
+  std::fflush(stderr);
+  shown_ = false;
+}
+
+LoadedMesh load_mesh_args(const MeshArgs& args, StageLine* stage) {
   LoadOptions opt;
   opt.repair = args.repair;
   opt.weld_tolerance = args.weld_tolerance;
+  if (stage != nullptr) stage->show("reading " + args.path + "...");
   LoadedMesh m = load_mesh(args.path, opt);
+  if (stage != nullptr) stage->clear();
   for (const auto& w : m.report.warnings) std::cerr << "warning: " << args.path << ": " << w << "\n";
   for (const auto& c : m.report.repair.changes) std::cerr << "repair: " << args.path << ": " << c << "\n";
   return m;

@@ -22,8 +22,28 @@ struct MeshArgs {
 // Adds the positional MESH and the --repair and --weld-tolerance options.
 void add_mesh_args(CLI::App* sub, MeshArgs& args);
 
-// Loads through gg::load_mesh; prints warnings and what repair changed to stderr.
-LoadedMesh load_mesh_args(const MeshArgs& args);
+// On a terminal (stderr), one transient line naming the stage of a long set-up (reading a
+// big mesh takes seconds): show() writes it over the line before, clear() erases it, and so
+// does the destructor, so that what follows on stderr (a warning, a progress line, the
+// error message of a throw) starts on a clean line. Off a terminal it writes nothing.
+class StageLine {
+ public:
+  StageLine();  // on if stderr is a terminal
+  explicit StageLine(bool on) : on_(on) {}
+  StageLine(const StageLine&) = delete;
+  StageLine& operator=(const StageLine&) = delete;
+  ~StageLine() { clear(); }
+  void show(const std::string& text);
+  void clear();
+
+ private:
+  bool on_, shown_ = false;
+};
+
+// Loads through gg::load_mesh; prints warnings and what repair changed to stderr. With a
+// stage line: "reading PATH..." on it while the file is read and checked, erased before
+// the warnings.
+LoadedMesh load_mesh_args(const MeshArgs& args, StageLine* stage = nullptr);
 
 // "X,Y,Z" -> Vec3; throws UsageError naming the option on anything else (NaN included).
 Vec3 parse_vec3(const std::string& text, const std::string& option);
