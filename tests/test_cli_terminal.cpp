@@ -88,26 +88,24 @@ TEST(CliTerminal, SimulateShowsItsSetUpStagesAndErasesThem) {
   EXPECT_LT(last, result);
 }
 
-TEST(CliTerminal, AnErrorAfterTheSetUpStartsOnAClearedLine) {
-  // A start 1e6 diagonals away: refused inside the set-up, after the mesh was read.
-  const std::string mesh = (test::bundled_meshes_dir() / "sphere.obj").string();
-  const TerminalRun r = run_on_terminal({"simulate", mesh, "--position", "1e7,0,0", "--velocity", "0,1,0",
-                                         "--mass", "1", "--spin-momentum", "0", "--crossings", "10"});
+// simulate MESH at --position POSITION refused (exit 1) with `error` right after an erasure.
+void expect_error_on_a_cleared_line(const std::string& mesh, const std::string& position, const std::string& error) {
+  const TerminalRun r = run_on_terminal({"simulate", mesh, "--position", position, "--velocity", "0,1,0", "--mass",
+                                         "1", "--spin-momentum", "0", "--crossings", "10"});
   if (!r.started) GTEST_SKIP() << "no pseudo-terminal here (forkpty failed)";
   EXPECT_EQ(r.exit_code, 1) << r.text;
-  const std::size_t error = r.text.find("error: --position");
-  ASSERT_NE(error, std::string::npos) << r.text;
-  EXPECT_EQ(r.text.rfind(kErase, error) + kErase.size(), error) << "the error does not follow an erasure: " << r.text;
+  const std::size_t at = r.text.find(error);
+  ASSERT_NE(at, std::string::npos) << r.text;
+  EXPECT_EQ(r.text.rfind(kErase, at) + kErase.size(), at) << "the error does not follow an erasure: " << r.text;
+}
+
+TEST(CliTerminal, AnErrorAfterTheSetUpStartsOnAClearedLine) {
+  // A start 1e6 diagonals away: refused inside the set-up, after the mesh was read.
+  expect_error_on_a_cleared_line((test::bundled_meshes_dir() / "sphere.obj").string(), "1e7,0,0", "error: --position");
 }
 
 TEST(CliTerminal, AnUnreadableMeshIsReportedOnAClearedLine) {
-  const TerminalRun r = run_on_terminal({"simulate", "/nonexistent/mesh.obj", "--position", "1,0,0", "--velocity",
-                                         "0,1,0", "--mass", "1", "--spin-momentum", "0", "--crossings", "10"});
-  if (!r.started) GTEST_SKIP() << "no pseudo-terminal here (forkpty failed)";
-  EXPECT_EQ(r.exit_code, 1) << r.text;
-  const std::size_t error = r.text.find("error: ");
-  ASSERT_NE(error, std::string::npos) << r.text;
-  EXPECT_EQ(r.text.rfind(kErase, error) + kErase.size(), error) << r.text;
+  expect_error_on_a_cleared_line("/nonexistent/mesh.obj", "1,0,0", "error: ");
 }
 
 }  // namespace
