@@ -6,8 +6,6 @@
 // The spinning disk walking across the mesh (docs/model.md, "The walk"), or with
 // --geometry smooth on the mesh's reconstructed surface (docs/model.md, "The
 // reconstructed surface").
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -127,7 +125,7 @@ int run_simulate(const SimulateArgs& a) {
   StageLine stage;
   const LoadedMesh m = load_mesh_args(a.mesh, &stage);
   SimulateOutput output(outputs, m.mesh, a.mesh.path, to_string(parse_field_model_kind(q.field)),
-                        !a.output.empty() || !a.html.empty(), isatty(2) != 0, stage);
+                        !a.output.empty() || !a.html.empty(), stage.on(), stage);
   q.observer = &output;
   stage.show("setting up the walk on " + std::to_string(m.mesh.num_faces()) + " faces...");
   const report::SimulateReport r = report::simulate(m.mesh, q);

@@ -29,12 +29,12 @@ void add_mesh_args(CLI::App* sub, MeshArgs& args);
 class StageLine {
  public:
   StageLine();  // on if stderr is a terminal
-  explicit StageLine(bool on) : on_(on) {}
   StageLine(const StageLine&) = delete;
   StageLine& operator=(const StageLine&) = delete;
   ~StageLine() { clear(); }
   void show(const std::string& text);
   void clear();
+  bool on() const { return on_; }  // stderr is a terminal
 
  private:
   bool on_, shown_ = false;

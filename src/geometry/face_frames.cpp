@@ -5,8 +5,9 @@
 namespace gg {
 
 // Two clones, chosen once at load by the CPU (an ifunc): on a CPU with FMA the error-free
-// products' std::fma calls are single instructions instead of calls into libm (10% of the
-// walk's set-up on the 1.31M-face ellipsoid: docs/performance.md, "Set-up, second pass").
+// products' std::fma calls are single instructions instead of calls into libm (face_frame
+// was 10% of the walk's set-up; with the clone WalkSurface::build takes 0.96-0.97 of the
+// time: docs/performance.md, "Fourth pass").
 // fma is correctly rounded either way, so both clones give the same bits; this file is
 // compiled with -ffp-contract=off (src/CMakeLists.txt) so that the FMA clone contracts
 // no other a * b + c. Not under AddressSanitizer: the clone's resolver runs while the

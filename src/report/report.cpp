@@ -117,8 +117,8 @@ std::string simulate_json(const SimulateSummary& s) {
 }
 
 SimulateReport simulate_smooth(const HalfedgeMesh& mesh, const SimulateRequest& a) {
-  const MeshExtent info = mesh_extent(mesh);
-  const double diagonal = norm(info.bbox_max - info.bbox_min);
+  const MeshExtent extent = mesh_extent(mesh);
+  const double diagonal = norm(extent.bbox_max - extent.bbox_min);
   // A path of more than 1e5 bounding-box diagonals is refused (the smooth integrator runs
   // at ~1e4-1e5 steps per second on S_h: about a minute per 1e3 diagonals).
   const double path = *a.time * std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
@@ -290,11 +290,11 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   sources.jets = a.jets;
   sources.reference = reference.get();
 
-  const MeshExtent info = mesh_extent(mesh);  // the scale for the guards below
+  const MeshExtent extent = mesh_extent(mesh);  // the scale for the guards below
   const FieldModel field = build_field_model(mesh, kind, sources);
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
   const WalkSurface surface = WalkSurface::build(mesh, field, disk, a.gravity);
-  const double diagonal = norm(info.bbox_max - info.bbox_min);
+  const double diagonal = norm(extent.bbox_max - extent.bbox_min);
   const MeshPoint near = closest_point_on_mesh(surface.frames(), a.position);
   // The rule (docs/model.md section 6, "Start"): refuse a start whose distance to its closest point on
   // the mesh exceeds 10 bounding-box diagonals, naming the distance and the limit. Not a
@@ -312,7 +312,7 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   // take hours at millions of crossings per second (use --crossings to ask for it).
   {
     const double vmax_estimate = std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
-    const double expected = a.time ? *a.time * vmax_estimate / std::max(info.mean_edge_length, 1e-300) : 0.0;
+    const double expected = a.time ? *a.time * vmax_estimate / std::max(extent.mean_edge_length, 1e-300) : 0.0;
     if (expected > kMaxExpectedCrossings)
       throw InputError("--time " + short_number(*a.time) + " would take about " + short_number(expected) +
                        " face crossings (more than 1e11); ask for them with --crossings N if you mean it");
@@ -325,7 +325,7 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   // down to ~1e-3 of the shortest edge), plus 1e7.
   const double vmax = std::sqrt(norm2(a.velocity) + 2.0 * norm(a.gravity) * diagonal);
   limits.crossing_cap_base = 1e7;
-  limits.crossing_cap_per_time = 1e4 * vmax / std::max(info.min_edge_length, 1e-300);
+  limits.crossing_cap_per_time = 1e4 * vmax / std::max(extent.min_edge_length, 1e-300);
   WalkOptions options;
   options.boundary = boundary;
   if (a.sample_dt) options.sample_dt = *a.sample_dt;
