@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 
 #include <algorithm>
 #include <cmath>
@@ -74,19 +75,29 @@ Vec3 random_point_in_face(const HalfedgeMesh& mesh, Index f, std::mt19937_64& rn
   return (w[0] * mesh.position(t[0]) + w[1] * mesh.position(t[1]) + w[2] * mesh.position(t[2])) / s;
 }
 
-// A sample's slot (WalkSample::slot) names the walk's slot of its face, and the energy
-// through it is the energy of its state, bit for bit: every sample of walks on closed and
-// open, regular and jittered meshes, with and without field and gravity (the energy reads
-// the state, not the field model: the closed-form models keep this quick).
-TEST(WalkSample, SlotAndEnergyThroughItAgreeWithTheState) {
+// A sample's slot (WalkSample::slot) names the walk's slot of its face, and the energy of
+// a sample is the energy of its state, m (vx^2 + vy^2) / 2 - m g.x: recomputed here, with
+// x from an independent FaceFrames (stored axes), bit for bit. Against the 3D image of
+// the velocity (m |vx e_x + vy e_y|^2 / 2, what the energy took before issue 16's fifth
+// pass) the kinetic part agrees to 8 eps relative: the axes are unit and orthogonal to
+// about 2 eps each (face_frame's normalisation), the 3D sum rounds about 5 times more.
+// Every sample of walks on closed and open, regular and jittered meshes, with and without
+// field and gravity (the energy reads the state, not the field model: the closed-form
+// models keep this quick).
+TEST(WalkSample, SlotAndEnergyAgreeWithTheState) {
   std::mt19937_64 rng(91);
   std::normal_distribution<double> n(0, 1);
   std::size_t samples = 0;
+  double worst_3d = 0;
+  constexpr double eps = std::numeric_limits<double>::epsilon();
   for (const std::string spec : {"sphere:R=1", "torus:a=2,b=1", "saddle:c=1,size=1"})
     for (bool irregular : {false, true})
       for (FieldModelKind kind : {FieldModelKind::face, FieldModelKind::vertex})
         for (bool gravity : {false, true}) {
-          Scene sc(generated(spec, 6, irregular, 3), kind, {1.2, 0.8, 0.6}, gravity ? Vec3{0.1, -0.2, -1} : Vec3{});
+          const Vec3 g = gravity ? Vec3{0.1, -0.2, -1} : Vec3{};
+          const double m = 1.3;
+          Scene sc(generated(spec, 6, irregular, 3), kind, {m, 0.8, 0.6}, g);
+          const FaceFrames frames = FaceFrames::build(sc.mesh);
           std::uniform_int_distribution<Index> face(0, sc.mesh.num_faces() - 1);
           for (int trial = 0; trial < 3; ++trial) {
             const Index f = face(rng);
@@ -102,17 +113,22 @@ TEST(WalkSample, SlotAndEnergyThroughItAgreeWithTheState) {
             walk(sc.surface, start_state(sc.surface, p0, v0), lim, opt, &rec);
             for (const WalkSample& s : rec.samples) {
               ASSERT_EQ(s.slot, sc.surface.slot_of_face(s.state.face));
+              const double vx = s.state.velocity.real(), vy = s.state.velocity.imag();
+              const double kinetic = 0.5 * m * (vx * vx + vy * vy);
+              const double expected =
+                  gravity ? kinetic - m * dot(g, frames.to_3d(s.state.face, s.state.position)) : kinetic;
               const double a = sc.surface.energy(s), b = sc.surface.energy(s.state);
               ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << spec << " " << a << " " << b;
-              WalkSample unknown = s;
-              unknown.slot = kInvalidIndex;
-              const double c = sc.surface.energy(unknown);
-              ASSERT_EQ(std::memcmp(&c, &b, sizeof c), 0);
+              ASSERT_EQ(std::memcmp(&a, &expected, sizeof a), 0) << spec << " " << a << " " << expected;
+              const Vec3 v3 = frames.vector_to_3d(s.state.face, s.state.velocity);
+              worst_3d = std::max(worst_3d, std::abs(0.5 * m * norm2(v3) - kinetic) / kinetic);
               ++samples;
             }
           }
         }
   EXPECT_GT(samples, 2000u);
+  EXPECT_LT(worst_3d, 8 * eps);
+  EXPECT_GT(worst_3d, 0.0);  // the two formulas do round differently: the test compares something
 }
 
 // ---------------------------------------------------------------------------------

@@ -107,7 +107,9 @@ TEST(WalkOrder, UnpackedValuesEqualTheIndependentFramesAndTransport) {
         EXPECT_EQ(c.angle, tr.rotation_angle(h));
       }
       EXPECT_EQ(F.cyclotron_frequency, 0.4 * field.face_mean(f));
-      // The frame axes are stored in slot order and read back through it.
+      // The walk's frames store no axes (48 bytes per face): each call recomputes them,
+      // the bits the independent frames stored.
+      EXPECT_FALSE(S.frames().stores_axes());
       EXPECT_EQ(S.frames().x_axis(f), fr.x_axis(f));
       EXPECT_EQ(S.frames().y_axis(f), fr.y_axis(f));
     }

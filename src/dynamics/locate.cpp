@@ -55,8 +55,9 @@ bool may_be_closer(const FaceFrames& frames, Index f, const Vec3& p, double best
 MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p) {
   const FaceFrame fr = frames.frame(f);  // corners and normal, computed once
   const Complex* c = fr.corner;
-  const Complex q = frames.to_2d(f, p);
-  const double height = dot(p - frames.origin(f), fr.normal);
+  const Vec3& origin = frames.origin(f);
+  const Complex q = FaceFrames::to_2d(origin, fr, p);  // the axes of fr: what stored axes hold
+  const double height = dot(p - origin, fr.normal);
   // Inside test: left of all three counter-clockwise edges.
   bool inside = true;
   for (int i = 0; i < 3; ++i) {
@@ -75,7 +76,7 @@ MeshPoint closest_point_on_face(const FaceFrames& frames, Index f, const Vec3& p
   MeshPoint m;
   m.face = f;
   m.position = best;
-  m.point = frames.to_3d(f, best);
+  m.point = FaceFrames::to_3d(origin, fr, best);
   m.distance = std::sqrt(std::norm(best - q) + height * height);
   return m;
 }

@@ -73,12 +73,17 @@ struct FaceView {
   }
   double edge_len(int i) const { return i == 0 ? p->c1x : std::abs(corner((i + 1) % 3) - corner(i)); }
   // The longest edge, as build() took it (the same lengths, the same max, in the same
-  // order); not stored: read only by the bracketed exits and the grazing band's exact test.
+  // order); not stored: read only by the bracketed exits (twice per face: kept once
+  // computed) and the grazing band's exact test.
   double diameter() const {
-    double d = 0;
-    for (int i = 0; i < 3; ++i) d = std::max(d, edge_len(i));
-    return d;
+    if (diameter_ < 0) {
+      double d = 0;
+      for (int i = 0; i < 3; ++i) d = std::max(d, edge_len(i));
+      diameter_ = d;
+    }
+    return diameter_;
   }
+  mutable double diameter_ = -1;
   double omega() const { return p->omega; }
   // 1 / omega as WalkSurface::build once stored it (the same division, the same bits;
   // infinite for omega = 0).
@@ -195,21 +200,22 @@ std::size_t WalkSurface::memory_bytes() const {
          face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(std::uint64_t);
 }
 
-// st.face in the mesh's numbering, w its slot (the frames' storage order).
-double WalkSurface::energy_in_slot(const WalkState& st, Index w) const {
-  const Vec3 v = frames_.vector_to_3d_in_slot(w, st.velocity);
-  const double kinetic = 0.5 * disk_.mass * norm2(v);
-  // Without gravity m g.x is a signed zero and kinetic - (+-0) is kinetic: the position
-  // (two more memory reads per sample) is not needed for the same bits.
+// The kinetic part from the velocity in the face's own frame: |v|^2 = vx^2 + vy^2, the
+// frame being orthonormal (to rounding: the 3D image vx e_x + vy e_y, which this took
+// until issue 16's fifth pass, differs from it by a few ulps; docs/performance.md, "Fifth
+// pass"). It reads nothing but the state: the per-crossing energy check of simulate and
+// the top study costs no memory access, and the walk's surface keeps no frame axes for
+// it. With gravity the potential -m g.x reads the 3D position (the face's frame,
+// recomputed from the mesh: the same bits stored axes held). Without gravity m g.x is a
+// signed zero and kinetic - (+-0) is kinetic: the position is not needed.
+double WalkSurface::energy(const WalkState& st) const {
+  const double vx = st.velocity.real(), vy = st.velocity.imag();
+  const double kinetic = 0.5 * disk_.mass * (vx * vx + vy * vy);
   if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
-  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, w, st.position));
+  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, st.position));
 }
 
-double WalkSurface::energy(const WalkState& st) const { return energy_in_slot(st, slot_of_face(st.face)); }
-
-double WalkSurface::energy(const WalkSample& s) const {
-  return energy_in_slot(s.state, s.slot == kInvalidIndex ? slot_of_face(s.state.face) : s.slot);
-}
+double WalkSurface::energy(const WalkSample& s) const { return energy(s.state); }
 
 namespace {
 
@@ -702,25 +708,22 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // __builtin_prefetch "pure" (ipa-pure-const) and deletes the calls to it, which it did to
 // every prefetch of walk() until issue 16's second pass (objdump showed no prefetcht0 in
 // gg::walk; the earlier measurements of "prefetching changes nothing" measured nothing).
-// What a sample reads of the neighbours (their frame axes, 48 bytes, for the 3D state and
-// the energy; their mesh face index, for the sample's numbering), with a listener only.
-// Out of line: inlined into the walk loop (the no-listener case too) it cost the face
-// model 10-15% (bench_walk), from the code around the untaken branch alone. The empty
-// asm keeps GCC from finding the function "pure" (see above) and deleting the call.
+// What a sample reads of the neighbours (their mesh face index, for the sample's
+// numbering), with a listener only. Out of line: inlined into the walk loop (the
+// no-listener case too) it cost the face model 10-15% (bench_walk), from the code around
+// the untaken branch alone. The empty asm keeps GCC from finding the function "pure" (see
+// above) and deleting the call.
 [[gnu::noinline]] void prefetch_sample_data(const WalkSurface& S, const PackedWalkFace& p) {
   for (int i = 0; i < 3; ++i) {
     const Index t = p.twin[i];
     if (t == kInvalidIndex) continue;
-    const char* a = reinterpret_cast<const char*>(S.frames().axes_of_slot(t / 3));
     const Index* f = S.face_of_slot_data() + t / 3;
-    __builtin_prefetch(a);
-    __builtin_prefetch(a + 47);
     __builtin_prefetch(f);
-    asm volatile("" : : "r"(a), "r"(f));
+    asm volatile("" : : "r"(f));
   }
 }
 
-[[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_axes) {
+[[gnu::always_inline]] inline void prefetch_neighbours(const WalkSurface& S, Index w, bool with_sink) {
   const PackedWalkFace* base = S.packed();
   const PackedWalkFace& p = base[w];
   for (int i = 0; i < 3; ++i) {
@@ -730,7 +733,7 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
   }
-  if (with_axes) [[unlikely]] prefetch_sample_data(S, p);
+  if (with_sink) [[unlikely]] prefetch_sample_data(S, p);
 }
 
 // Leaving face w through edge e: the records two faces on (the face across e is already

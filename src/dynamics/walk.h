@@ -101,8 +101,8 @@ enum class SampleKind { start, interval, crossing, vertex, boundary, end };
 struct WalkSample {
   SampleKind kind;
   WalkState state;
-  // The walk's slot of state.face (WalkSurface::slot_of_face), so that energy(sample)
-  // needs no lookup; kInvalidIndex: not known.
+  // The walk's slot of state.face (WalkSurface::slot_of_face), for a sink that reads the
+  // walk's own arrays; kInvalidIndex: not known.
   Index slot = kInvalidIndex;
 };
 // Receives samples; called from inside the walk (no buffering there).
@@ -250,12 +250,14 @@ class WalkSurface {
   double vertex_angle_sum(Index v) const;
 
   // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
-  // The frames' axes are stored in the walk's locality order too (FaceFrames::slot).
+  // The frames store no axes (FaceFrames::without_axes): position_3d and velocity_3d
+  // recompute the face's frame, the same bits stored axes held. energy() takes |v|^2 from
+  // the 2D velocity (the frame is orthonormal), reading nothing without gravity; with
+  // gravity g.x reads the position as position_3d does.
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
-  // The same for a sample of the walk, through its slot when it has one (the same bits;
-  // a sink that checks the energy at every crossing saves a scattered read per crossing).
+  // The same for a sample (its state's energy).
   double energy(const WalkSample& s) const;
 
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
@@ -291,7 +293,6 @@ class WalkSurface {
   std::vector<std::uint64_t, UninitAllocator<std::uint64_t>> ahead_;  // F, slot order
   double max_band_ = 0;
 
-  double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known
   // Fills ahead_ from the twins (walk.cpp); the last step of build().
   void fill_lookahead();
 };

@@ -189,6 +189,8 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   s.gravity_ = gravity;
   s.has_gravity_ = norm2(gravity) > 0;
   const Index nf = mesh.num_faces();
+  // Slot halfedges 3w + j, and one bit above them while building (pass 1).
+  if (nf > (Index(1) << 31) / 3) throw InputError("the walk numbers at most 715,827,882 faces");
   s.packed_.reserve(nf);
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
@@ -199,19 +201,50 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
     reserve_huge(s.acceleration_, nf);
     s.acceleration_.resize(nf);  // a zero fill (std::vector<Complex>), on huge pages at least
   }
-  s.frames_ = FaceFrames::with_unset_axes(mesh, morton_slots(mesh));
+  s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh));
   release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
-  if (nf > 0) advise_huge_pages(s.frames_.axes_of_slot(0), std::size_t(nf) * 6 * sizeof(double));
   PackedWalkFace* const packed = s.packed_.data();
   Index* const face_of_slot = s.face_of_slot_.data();
+  std::uint64_t* const ahead = s.ahead_.data();
   Complex* const acceleration = s.acceleration_.data();
-  FaceFrames& frames = s.frames_;
-  const Index* const slot = frames.slots().data();
+  const Index* const slot = s.frames_.slots().data();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
+  // Between passes 1 and 2 each interior halfedge carries the shared edge's vector in its
+  // face's frame (FaceFrames::vector_to_2d of the edge's lower halfedge, head minus tail),
+  // in the bytes that will hold its final values and two that are written later: x in
+  // half[i], y's high 32 bits in angle_half[i], its low 32 bits in ahead_ (halfedges 0,
+  // 1) or face_of_slot_ (halfedge 2); and in its twin's top bit whether it is the lower
+  // halfedge of the two in the mesh's numbering (the side that computes the transport, as
+  // FaceTransport::build does). So no frame axes are kept (48 bytes per face) and pass 2
+  // reads no positions. Pass 3 writes face_of_slot_ and clears the bits; fill_lookahead
+  // then writes ahead_.
+  constexpr Index kMeshLower = Index(1) << 31;
+  auto put_edge = [&](Index ws, int i, Complex d) {
+    PackedWalkFace& w = packed[ws];
+    std::uint64_t y;
+    const double im = d.imag();
+    std::memcpy(&y, &im, sizeof y);
+    w.half[i] = d.real();
+    w.angle_half[i] = std::uint32_t(y >> 32);
+    const std::uint32_t low = std::uint32_t(y);
+    if (i == 2) face_of_slot[ws] = low;
+    else if (i == 0) ahead[ws] = (ahead[ws] & ~std::uint64_t(0xffffffffu)) | low;
+    else ahead[ws] = (ahead[ws] & std::uint64_t(0xffffffffu)) | (std::uint64_t(low) << 32);
+  };
+  auto edge_of = [&](Index ws, int i) {
+    const PackedWalkFace& w = packed[ws];
+    const std::uint32_t low =
+        i == 2 ? face_of_slot[ws] : std::uint32_t(i == 0 ? ahead[ws] : ahead[ws] >> 32);
+    const std::uint64_t y = (std::uint64_t(w.angle_half[i]) << 32) | low;
+    double im;
+    std::memcpy(&im, &y, sizeof im);
+    return Complex(w.half[i], im);
+  };
   // Pass 1, in the mesh's order (its arrays read in sequence, measured faster than the
-  // slots' order): the frames and the face's own geometry (corners, edges, omega, gravity),
-  // the twins in slot numbering, and the largest grazing band (a max: any order, the same).
+  // slots' order): the frame and the face's own geometry (corners, edges, omega, gravity),
+  // the twins in slot numbering, the edges for pass 2, and the largest grazing band (a
+  // max: any order, the same).
   std::atomic<std::uint64_t> max_band_bits{0};  // of a non-negative double: ordered as its bits
   for_blocks(nf, [&](Index begin, Index end) {
     double block_band = 0;
@@ -219,9 +252,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       const Index ws = slot[f];
       const Triangle& t = tris[f];
       const FaceFrame fr = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
-      frames.set_axes_of_slot(ws, fr.x_axis, fr.y_axis);
       PackedWalkFace& w = packed[ws];
-      face_of_slot[ws] = f;
       const Complex* corner = fr.corner;
       w.c1x = corner[1].real();
       w.c2x = corner[2].real();
@@ -251,9 +282,20 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       if (std::abs(w.omega) < 1e-290) w.omega = 0;
       if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
       for (int i = 0; i < 3; ++i) {
-        const Index tw = mesh.twin(3 * f + Index(i));
-        w.half[i] = 0, w.angle_half[i] = 0;
-        w.twin[i] = mesh.is_boundary_halfedge(tw) ? kInvalidIndex : 3 * slot[tw / 3] + tw % 3;
+        const Index h = 3 * f + Index(i);
+        const Index tw = mesh.twin(h);
+        if (mesh.is_boundary_halfedge(tw)) {
+          w.half[i] = 0, w.angle_half[i] = 0, w.twin[i] = kInvalidIndex;
+          continue;
+        }
+        w.twin[i] = (3 * slot[tw / 3] + tw % 3) | (h < tw ? kMeshLower : 0);
+        // The edge vector the transport takes for both faces, head minus tail of the
+        // edge's lower halfedge (halfedge 3f + i runs from corner i to corner i + 1: the
+        // same positions, subtracted in the same order), in this face's frame.
+        const Vec3& a = pos[t[i]];
+        const Vec3& b = pos[t[(i + 1) % 3]];
+        const Vec3 edge = h < tw ? b - a : a - b;
+        put_edge(ws, i, {dot(edge, fr.x_axis), dot(edge, fr.y_axis)});
       }
     }
     std::uint64_t bits;
@@ -269,24 +311,18 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   // Pass 2, in slot order (the neighbours' records are near): the crossings, the
   // transport rotation of docs/model.md section 5 computed as FaceTransport::build
   // computes it (same expressions, same bits): each interior edge once, by the face of its
-  // lower halfedge in the mesh's numbering, from the edge vector (head minus tail of that
-  // halfedge) projected onto both faces' frames (FaceFrames::vector_to_2d). Its two halves
-  // (PackedWalkFace) go to both records (each field has one writer).
+  // lower halfedge in the mesh's numbering, from the two edge vectors pass 1 left. Its two
+  // halves (PackedWalkFace) go to both records, over those vectors (each field has one
+  // reader-writer).
   for_blocks(nf, [&](Index begin, Index end) {
     for (Index ws = begin; ws < end; ++ws) {
-      PackedWalkFace& w = packed[ws];
-      const Index f = face_of_slot[ws];
-      const Triangle& t = tris[f];
       for (int i = 0; i < 3; ++i) {
-        const Index tw = w.twin[i];
-        if (tw == kInvalidIndex) continue;
+        const Index tw_bits = packed[ws].twin[i];
+        if (tw_bits == kInvalidIndex || !(tw_bits & kMeshLower)) continue;  // boundary, or done by the twin
+        const Index tw = tw_bits & ~kMeshLower;
         const Index wg = tw / 3;
         const int j = int(tw % 3);
-        if (3 * face_of_slot[wg] + Index(j) < 3 * f + Index(i)) continue;  // done from the twin's side
-        const Vec3 edge = pos[t[(i + 1) % 3]] - pos[t[i]];
-        const Vec3* af = frames.axes_of_slot(ws);
-        const Vec3* ag = frames.axes_of_slot(wg);
-        const Complex d_f{dot(edge, af[0]), dot(edge, af[1])}, d_g{dot(edge, ag[0]), dot(edge, ag[1])};
+        const Complex d_f = edge_of(ws, i), d_g = edge_of(wg, j);
         Complex rho = d_g * std::conj(d_f);
         const double r = std::abs(rho);
         rho = r > 0 ? rho / r : Complex{1.0, 0.0};
@@ -299,13 +335,21 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
         const double canon_angle = lower ? angle : conjugate_angle(angle, back);
         std::uint64_t bits;
         std::memcpy(&bits, &canon_angle, sizeof bits);
-        PackedWalkFace& u = packed[wg];
-        PackedWalkFace& L = lower ? w : u;
-        PackedWalkFace& H = lower ? u : w;
+        PackedWalkFace& L = packed[lower ? ws : wg];
+        PackedWalkFace& H = packed[lower ? wg : ws];
         const int il = lower ? i : j, ih = lower ? j : i;
         L.half[il] = canon.real(), L.angle_half[il] = std::uint32_t(bits >> 32);
         H.half[ih] = canon.imag(), H.angle_half[ih] = std::uint32_t(bits);
       }
+    }
+  });
+  // Pass 3, in the mesh's order: the mesh face of each slot, and the twins without the bit.
+  for_blocks(nf, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const Index ws = slot[f];
+      face_of_slot[ws] = f;
+      for (Index& tw : packed[ws].twin)
+        if (tw != kInvalidIndex) tw &= ~kMeshLower;
     }
   });
   s.fill_lookahead();

@@ -51,9 +51,10 @@ struct UninitAllocator : std::allocator<T> {
   }
 };
 
-// Stores only the two axes per face (48 bytes); the origin is the mesh's first vertex of
-// the face, and the normal, area and corners are recomputed exactly on each call (the
-// walk keeps its own packed copy of the corners: docs/performance.md, "The walk's memory").
+// Stores only the two axes per face (48 bytes), or none (without_axes, the walk's surface);
+// the origin is the mesh's first vertex of the face, and the normal, area, corners (and
+// axes not stored) are recomputed exactly on each call (the walk keeps its own packed
+// copy of the corners: docs/performance.md, "The walk's memory").
 // Keeps pointers to the mesh's position and triangle arrays: the mesh must outlive it
 // and keep its geometry (moving the HalfedgeMesh object is fine, its arrays move along).
 class FaceFrames {
@@ -74,23 +75,22 @@ class FaceFrames {
   template <class PerFace>
   static FaceFrames build(const HalfedgeMesh& mesh, std::vector<Index> slot, PerFace&& per_face);
 
-  // For a builder that computes the frames itself, slot by slot (the walk's set-up, in
-  // parallel blocks of slots: dynamics/walk_surface.cpp): the frames of mesh with the
-  // order slot (as above) and the axes left unwritten; the caller then sets every slot's
-  // axes once with set_axes_of_slot (distinct slots may be set from different threads),
-  // with the axes of face_frame(), before anything reads them.
+  // The walk's slot vector type (resized without a zero fill).
   using SlotVector = std::vector<Index, UninitAllocator<Index>>;
-  static FaceFrames with_unset_axes(const HalfedgeMesh& mesh, SlotVector slot) {
+  // The frames of mesh with the order slot and no stored axes: every call recomputes the
+  // face's frame with face_frame(), the values stored axes would hold, bit for bit (the
+  // walk's surface: 48 bytes per face less; docs/performance.md, "The walk's memory").
+  static FaceFrames without_axes(const HalfedgeMesh& mesh, SlotVector slot) {
     FaceFrames fr;
     fr.pos_ = mesh.positions().data();
     fr.tri_ = mesh.triangles().data();
-    fr.axes_.resize(slot.size());  // no fill
+    fr.nf_ = Index(slot.size());
     fr.slot_ = std::move(slot);
     return fr;
   }
-  void set_axes_of_slot(Index w, const Vec3& x, const Vec3& y) { axes_[w] = {x, y}; }
+  bool stores_axes() const { return !axes_.empty() || nf_ == 0; }
 
-  Index num_faces() const { return Index(axes_.size()); }
+  Index num_faces() const { return nf_; }
 
   // Corner i of face f in f's frame: corner 0 at (0,0), corner 1 at (|e0|, 0), corner 2
   // at (x2, y2) with y2 >= 0 (the face is counter-clockwise seen from its normal).
@@ -104,8 +104,8 @@ class FaceFrames {
   const Vec3& origin(Index f) const { return pos_[tri_[f][0]]; }
   // The mesh position of corner i of face f (corner 0 is the origin).
   const Vec3& corner_position(Index f, int i) const { return pos_[tri_[f][i]]; }
-  const Vec3& x_axis(Index f) const { return axes_[at(f)].x; }
-  const Vec3& y_axis(Index f) const { return axes_[at(f)].y; }
+  Vec3 x_axis(Index f) const { return axes(f).x; }
+  Vec3 y_axis(Index f) const { return axes(f).y; }
   Vec3 normal(Index f) const { return frame(f).normal; }
   double area(Index f) const { return frame(f).area; }
   // Everything about face f, recomputed.
@@ -116,27 +116,31 @@ class FaceFrames {
 
   // Frame coordinates -> 3D point / vector, and back (orthogonal projection onto the
   // face's plane for a 3D point or vector not in it).
-  Vec3 to_3d(Index f, Complex p) const { return to_3d(f, at(f), p); }
-  Vec3 vector_to_3d(Index f, Complex w) const { return vector_to_3d_in_slot(at(f), w); }
-  // The same with the storage slot w of face f known (slot(f)): no lookup of the slot.
-  Vec3 to_3d(Index f, Index w, Complex p) const {
-    const Axes& a = axes_[w];
+  Vec3 to_3d(Index f, Complex p) const {
+    const Axes a = axes(f);
     return origin(f) + p.real() * a.x + p.imag() * a.y;
   }
-  Vec3 vector_to_3d_in_slot(Index w, Complex v) const {
-    const Axes& a = axes_[w];
-    return v.real() * a.x + v.imag() * a.y;
+  Vec3 vector_to_3d(Index f, Complex w) const {
+    const Axes a = axes(f);
+    return w.real() * a.x + w.imag() * a.y;
   }
   Complex to_2d(Index f, const Vec3& p) const { return vector_to_2d(f, p - origin(f)); }
   Complex vector_to_2d(Index f, const Vec3& w) const {
-    const Axes& a = axes_[at(f)];
+    const Axes a = axes(f);
     return {dot(w, a.x), dot(w, a.y)};
   }
+  // The same with the face's frame at hand (computed by the caller with frame(f)).
+  static Vec3 to_3d(const Vec3& origin, const FaceFrame& fr, Complex p) {
+    return origin + p.real() * fr.x_axis + p.imag() * fr.y_axis;
+  }
+  static Complex to_2d(const Vec3& origin, const FaceFrame& fr, const Vec3& p) {
+    const Vec3 w = p - origin;
+    return {dot(w, fr.x_axis), dot(w, fr.y_axis)};
+  }
 
-  // The storage order (identity unless built with one): slot(f), and the axes of a slot.
+  // The storage order (identity unless built with one): slot(f).
   Index slot(Index f) const { return at(f); }
   std::span<const Index> slots() const { return slot_; }  // slot(f) for every f; empty: identity
-  const Vec3* axes_of_slot(Index w) const { return &axes_[w].x; }
   std::size_t memory_bytes() const { return axes_.capacity() * sizeof(Axes) + slot_.capacity() * sizeof(Index); }
 
  private:
@@ -144,9 +148,15 @@ class FaceFrames {
     Vec3 x, y;
   };
   Index at(Index f) const { return slot_.empty() ? f : slot_[f]; }
+  Axes axes(Index f) const {
+    if (!axes_.empty()) return axes_[at(f)];
+    const FaceFrame fr = frame(f);
+    return {fr.x_axis, fr.y_axis};
+  }
+  Index nf_ = 0;
   const Vec3* pos_ = nullptr;
   const Triangle* tri_ = nullptr;
-  std::vector<Axes, UninitAllocator<Axes>> axes_;  // F, in slot order
+  std::vector<Axes, UninitAllocator<Axes>> axes_;  // F, in slot order, or empty (without_axes)
   SlotVector slot_;                                // F, or empty (identity)
 };
 
@@ -156,6 +166,7 @@ FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, std::vector<Index> slot, 
   FaceFrames fr;
   fr.pos_ = mesh.positions().data();
   fr.tri_ = mesh.triangles().data();
+  fr.nf_ = nf;
   fr.axes_.resize(nf);  // no fill: every slot is written below
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
@@ -175,6 +186,7 @@ FaceFrames FaceFrames::build(const HalfedgeMesh& mesh, PerFace&& per_face) {
   FaceFrames fr;
   fr.pos_ = mesh.positions().data();
   fr.tri_ = mesh.triangles().data();
+  fr.nf_ = nf;
   fr.axes_.reserve(nf);
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();

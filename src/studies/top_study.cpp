@@ -41,7 +41,7 @@ class TopTrackSink final : public WalkSampleSink {
   TopTrackSink(const WalkSurface& surface, TopTrack& track, std::vector<PathSample>* path)
       : surface_(surface), track_(track), path_(path) {}
   void on_sample(const WalkSample& sample) override {
-    const double e = surface_.energy(sample);  // through its slot: the same bits
+    const double e = surface_.energy(sample);
     if (path_) {
       const WalkState& st = sample.state;
       path_->push_back({st.t, surface_.position_3d(st), st.face, surface_.velocity_3d(st), st.psi, e});
