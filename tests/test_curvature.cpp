@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <malloc.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -736,6 +738,43 @@ TEST(CurvatureCli, BadInputsAndUsage) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(test::run_cli({"curvature"}).exit_code, 2);
   EXPECT_EQ(test::run_cli({"curvature", "--help"}).exit_code, 0);
+}
+
+// The kernel keeps nothing allocated after it returns: its per-vertex accumulators (32
+// bytes per vertex) were a thread_local that stayed for the process's life, 164 MB beside a
+// 10.24M-face walk (issue 16, fifth pass). The heap in use after a call, less before it,
+// is the output's arrays and no more (glibc's mallinfo2: in-use heap and mmapped blocks;
+// skipped under a sanitizer, whose allocator mallinfo2 does not see). Several meshes, two
+// calls each (the second reuses the output's storage, so it adds nothing at all).
+TEST(AngleDefectAndArea, KeepsNothingAllocatedAfterItReturns) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(__GLIBC__)
+  GTEST_SKIP() << "needs glibc's own allocator (mallinfo2)";
+#else
+  auto in_use = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return std::int64_t(m.uordblks + m.hblkhd);
+  };
+  for (const auto& spec : {"sphere:R=1", "torus:a=2,b=1", "saddle:c=1,size=1"})
+    for (int res : {160}) {
+      // At least 12,800 vertices: blocks this large come from mmap or the heap's top, so
+      // mallinfo2 counts them exactly (small freed blocks sit in malloc's caches, still
+      // counted as in use).
+      const HalfedgeMesh mesh = generated(spec, spec[1] == 'p' ? res / 40 + 2 : res, true, 5);
+      AngleDefectAndArea out;
+      const std::int64_t before = in_use();
+      compute_angle_defect_and_area(mesh, out);
+      const std::int64_t after = in_use();
+      const std::int64_t outputs = std::int64_t(
+          out.boundary.capacity() + sizeof(double) * (out.angle_sum.capacity() + out.angle_defect.capacity() +
+                                                      out.boundary_turning.capacity() + out.face_area.capacity() +
+                                                      out.barycentric_area.capacity()));
+      const std::int64_t accumulators = 32 * std::int64_t(mesh.num_vertices());
+      // Malloc's own bookkeeping: 16 bytes a block, six blocks.
+      EXPECT_LE(after - before, outputs + 6 * 16) << spec << " " << res << ": accumulators " << accumulators;
+      compute_angle_defect_and_area(mesh, out);
+      EXPECT_EQ(in_use(), after) << spec << " " << res;
+    }
+#endif
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "geometry/compensated_sum.h"
 #include "geometry/face_geometry.h"
 #include "geometry/vertex_angle_accumulator.h"
+#include "io/huge_pages.h"
 #include "mesh/mesh_info.h"
 #include "surfaces/surface.h"
 
@@ -61,7 +62,12 @@ void compute_angle_defect_and_area(const HalfedgeMesh& mesh, AngleDefectAndArea&
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
-  thread_local std::vector<VertexAccumulator> acc;  // reused: no allocation in a steady loop
+  // Freed on return. It was a thread_local kept for the next call (no allocation in a
+  // loop), but then it stayed for the process's life: 32 bytes per vertex, 164 MB beside a
+  // 10.24M-face walk (issue 16, fifth pass). A loop's next call gets the freed block back
+  // from the heap (glibc reuses it), so a steady loop stays free of page faults.
+  std::vector<VertexAccumulator> acc;
+  reserve_huge(acc, nv);
   acc.assign(nv, VertexAccumulator{});
   out.face_area.resize(nf);
   // The corners' positions and accumulators are scattered reads that miss the cache on

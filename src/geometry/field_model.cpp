@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "geometry/compensated_sum.h"
 #include "geometry/curvature.h"
+#include "geometry/vertex_angle_accumulator.h"
 #include "io/huge_pages.h"
 
 #include <tbb/blocked_range.h>
@@ -232,7 +233,8 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
   fm.total_flux_ = compensated_total(fm.face_flux_);
   const std::size_t freed = sizeof(double) * (base.face_area.capacity() + base.angle_sum.capacity() +
                                               base.angle_defect.capacity() + base.boundary_turning.capacity() +
-                                              base.barycentric_area.capacity());
+                                              base.barycentric_area.capacity()) +
+                            sizeof(VertexAccumulator) * std::size_t(nv);  // and compute_angle_defect_and_area's
   base = AngleDefectAndArea{};
   release_freed_memory(freed);  // before the caller's next big arrays (the walk's records)
   return fm;
