@@ -76,11 +76,12 @@ Vec3 random_point_in_face(const HalfedgeMesh& mesh, Index f, std::mt19937_64& rn
 }
 
 // A sample's slot (WalkSample::slot) names the walk's slot of its face, and the energy of
-// a sample is the energy of its state, m (vx^2 + vy^2) / 2 - m g.x: recomputed here, with
-// x from an independent FaceFrames (stored axes), bit for bit. Against the 3D image of
-// the velocity (m |vx e_x + vy e_y|^2 / 2, what the energy took before issue 16's fifth
-// pass) the kinetic part agrees to 8 eps relative: the axes are unit and orthogonal to
-// about 2 eps each (face_frame's normalisation), the 3D sum rounds about 5 times more.
+// a sample is the energy of its state in the face's frame, m (vx^2 + vy^2) / 2 - m (g.o +
+// (g.e_x) px + (g.e_y) py) with o the face's origin: recomputed here from independent
+// stored-axes frames, bit for bit, through the slot and without it. Against the 3D formula
+// (m |v_3d|^2 / 2 - m g.x_3d, what the energy took before issue 16's fifth pass) it
+// agrees to 8 eps of the energy's scale (m |v|^2 / 2 + m |g| (|o| + |p|)): the axes are
+// unit and orthogonal to about 2 eps, and each formula rounds a few times more.
 // Every sample of walks on closed and open, regular and jittered meshes, with and without
 // field and gravity (the energy reads the state, not the field model: the closed-form
 // models keep this quick).
@@ -115,13 +116,22 @@ TEST(WalkSample, SlotAndEnergyAgreeWithTheState) {
               ASSERT_EQ(s.slot, sc.surface.slot_of_face(s.state.face));
               const double vx = s.state.velocity.real(), vy = s.state.velocity.imag();
               const double kinetic = 0.5 * m * (vx * vx + vy * vy);
-              const double expected =
-                  gravity ? kinetic - m * dot(g, frames.to_3d(s.state.face, s.state.position)) : kinetic;
+              const Index f = s.state.face;
+              const Vec3& o = frames.origin(f);
+              const Complex p = s.state.position;
+              const double ax = dot(g, frames.x_axis(f)), ay = dot(g, frames.y_axis(f));
+              const double expected = gravity ? kinetic - m * (dot(g, o) + (ax * p.real() + ay * p.imag())) : kinetic;
               const double a = sc.surface.energy(s), b = sc.surface.energy(s.state);
               ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << spec << " " << a << " " << b;
               ASSERT_EQ(std::memcmp(&a, &expected, sizeof a), 0) << spec << " " << a << " " << expected;
-              const Vec3 v3 = frames.vector_to_3d(s.state.face, s.state.velocity);
-              worst_3d = std::max(worst_3d, std::abs(0.5 * m * norm2(v3) - kinetic) / kinetic);
+              WalkSample unknown = s;
+              unknown.slot = kInvalidIndex;
+              const double c = sc.surface.energy(unknown);
+              ASSERT_EQ(std::memcmp(&c, &b, sizeof c), 0);
+              const Vec3 v3 = frames.vector_to_3d(f, s.state.velocity), x3 = frames.to_3d(f, p);
+              const double old_formula = 0.5 * m * norm2(v3) - m * dot(g, x3);
+              const double scale = kinetic + m * norm(g) * (norm(o) + std::abs(p));
+              worst_3d = std::max(worst_3d, std::abs(old_formula - a) / scale);
               ++samples;
             }
           }

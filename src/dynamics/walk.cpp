@@ -197,25 +197,34 @@ double WalkSurface::vertex_angle_sum(Index v) const { return angle_sum_at(*this,
 
 std::size_t WalkSurface::memory_bytes() const {
   return packed_.capacity() * sizeof(PackedWalkFace) + acceleration_.capacity() * sizeof(Complex) +
+         gravity_origin_.capacity() * sizeof(double) +
          face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(std::uint64_t);
 }
 
-// The kinetic part from the velocity in the face's own frame: |v|^2 = vx^2 + vy^2, the
-// frame being orthonormal (to rounding: the 3D image vx e_x + vy e_y, which this took
-// until issue 16's fifth pass, differs from it by a few ulps; docs/performance.md, "Fifth
-// pass"). It reads nothing but the state: the per-crossing energy check of simulate and
-// the top study costs no memory access, and the walk's surface keeps no frame axes for
-// it. With gravity the potential -m g.x reads the 3D position (the face's frame,
-// recomputed from the mesh: the same bits stored axes held). Without gravity m g.x is a
-// signed zero and kinetic - (+-0) is kinetic: the position is not needed.
-double WalkSurface::energy(const WalkState& st) const {
+// The energy in the face's frame (orthonormal, to rounding): the kinetic part from the 2D
+// velocity, |v|^2 = vx^2 + vy^2, the potential from g.x = g.o + (g.e_x) px + (g.e_y) py
+// with o the face's origin, (g.e_x, g.e_y) the projected gravity the walk reads anyway
+// (packed_acceleration) and g.o stored beside it. The 3D formula this replaced (issue 16's
+// fifth pass; docs/performance.md) read the face's stored axes at every sample, a
+// scattered line per crossing on a big mesh; the two differ by a few ulps. Without gravity
+// the potential is not read: the energy reads nothing but the state.
+double WalkSurface::energy_in_slot(const WalkState& st, Index w) const {
   const double vx = st.velocity.real(), vy = st.velocity.imag();
   const double kinetic = 0.5 * disk_.mass * (vx * vx + vy * vy);
-  if (gravity_.x == 0 && gravity_.y == 0 && gravity_.z == 0) return kinetic;
-  return kinetic - disk_.mass * dot(gravity_, frames_.to_3d(st.face, st.position));
+  if (acceleration_.empty()) return kinetic;
+  const Complex a = acceleration_[w];
+  const double height = gravity_origin_[w] + (a.real() * st.position.real() + a.imag() * st.position.imag());
+  return kinetic - disk_.mass * height;
 }
 
-double WalkSurface::energy(const WalkSample& s) const { return energy(s.state); }
+double WalkSurface::energy(const WalkState& st) const {
+  return acceleration_.empty() ? energy_in_slot(st, kInvalidIndex) : energy_in_slot(st, slot_of_face(st.face));
+}
+
+double WalkSurface::energy(const WalkSample& s) const {
+  if (acceleration_.empty()) return energy_in_slot(s.state, kInvalidIndex);
+  return energy_in_slot(s.state, s.slot == kInvalidIndex ? slot_of_face(s.state.face) : s.slot);
+}
 
 namespace {
 

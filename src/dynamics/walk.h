@@ -101,8 +101,8 @@ enum class SampleKind { start, interval, crossing, vertex, boundary, end };
 struct WalkSample {
   SampleKind kind;
   WalkState state;
-  // The walk's slot of state.face (WalkSurface::slot_of_face), for a sink that reads the
-  // walk's own arrays; kInvalidIndex: not known.
+  // The walk's slot of state.face (WalkSurface::slot_of_face), so that energy(sample)
+  // needs no lookup; kInvalidIndex: not known.
   Index slot = kInvalidIndex;
 };
 // Receives samples; called from inside the walk (no buffering there).
@@ -251,13 +251,13 @@ class WalkSurface {
 
   // 3D position / velocity of a state; energy m|v|^2/2 - m g.x (docs/model.md section 6).
   // The frames store no axes (FaceFrames::without_axes): position_3d and velocity_3d
-  // recompute the face's frame, the same bits stored axes held. energy() takes |v|^2 from
-  // the 2D velocity (the frame is orthonormal), reading nothing without gravity; with
-  // gravity g.x reads the position as position_3d does.
+  // recompute the face's frame, the same bits stored axes held. energy() is taken in the
+  // face's frame (walk.cpp): no memory read without gravity, two values of the face's
+  // slot with it.
   Vec3 position_3d(const WalkState& s) const { return frames_.to_3d(s.face, s.position); }
   Vec3 velocity_3d(const WalkState& s) const { return frames_.vector_to_3d(s.face, s.velocity); }
   double energy(const WalkState& s) const;
-  // The same for a sample (its state's energy).
+  // The same for a sample, through its slot when it has one (the same bits).
   double energy(const WalkSample& s) const;
 
   // The locality order: the walk's slot of mesh face f, and the mesh face of slot w.
@@ -289,10 +289,13 @@ class WalkSurface {
   bool has_gravity_ = false;
   std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;  // F records, 128-byte aligned, slot order
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
+  // g . (the face's origin), F, slot order; empty without gravity (energy()).
+  std::vector<double, UninitAllocator<double>> gravity_origin_;
   std::vector<Index, UninitAllocator<Index>> face_of_slot_;  // F: the mesh face of each slot
   std::vector<std::uint64_t, UninitAllocator<std::uint64_t>> ahead_;  // F, slot order
   double max_band_ = 0;
 
+  double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known
   // Fills ahead_ from the twins (walk.cpp); the last step of build().
   void fill_lookahead();
 };

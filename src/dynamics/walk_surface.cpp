@@ -200,6 +200,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   if (any_gravity) {
     reserve_huge(s.acceleration_, nf);
     s.acceleration_.resize(nf);  // a zero fill (std::vector<Complex>), on huge pages at least
+    resize_huge(s.gravity_origin_, nf);
   }
   s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh));
   release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
@@ -207,6 +208,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   Index* const face_of_slot = s.face_of_slot_.data();
   std::uint64_t* const ahead = s.ahead_.data();
   Complex* const acceleration = s.acceleration_.data();
+  double* const gravity_origin = s.gravity_origin_.data();
   const Index* const slot = s.frames_.slots().data();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
@@ -280,7 +282,10 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
       // omega to 0 keeps 1/omega finite where it is used.
       if (std::abs(w.omega) < 1e-290) w.omega = 0;
-      if (any_gravity) acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
+      if (any_gravity) {
+        acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
+        gravity_origin[ws] = dot(gravity, pos[t[0]]);
+      }
       for (int i = 0; i < 3; ++i) {
         const Index h = 3 * f + Index(i);
         const Index tw = mesh.twin(h);
