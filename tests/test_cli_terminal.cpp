@@ -1,5 +1,6 @@
-// The program on a terminal (a pseudo-terminal from forkpty): simulate's set-up stage line
-// ("reading PATH...", "setting up the walk on N faces...") is written and then erased
+// The program on a terminal (a pseudo-terminal from forkpty): the stage lines of the
+// commands that read a mesh ("reading PATH...", "setting up the walk on N faces...",
+// "computing the curvature of N faces...", "writing PATH...") are written and then erased
 // ("\r" + erase-line) before anything else appears, so the results, a warning or an
 // error message start on a clean line; off a terminal nothing of it is written (the other
 // CLI tests read stderr through pipes and match it whole).
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -60,17 +62,22 @@ TerminalRun run_on_terminal(const std::vector<std::string>& args) {
 
 const std::string kErase = "\r\033[K";
 
-// Each stage is written at the start of the line ("\r" + text + erase-rest) and erased
-// next, with nothing written in between (the terminal turns "\n" into "\r\n", so any
-// other line in between would show as a "\r").
+// Each stage is written at the start of the line ("\r" + text + erase-rest) and, with
+// nothing written in between (the terminal turns "\n" into "\r\n", so any other line in
+// between would show as a "\r"), either erased or written over by the next stage of the
+// list (which starts with "\r" and erases what is left of the line after it).
 void expect_stages_erased(const std::string& text, const std::vector<std::string>& stages) {
-  for (const std::string& s : stages) {
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const std::string& s = stages[i];
     const std::size_t at = text.find("\r" + s);
     ASSERT_NE(at, std::string::npos) << "no stage line '" << s << "' in: " << text;
-    const std::size_t erased = text.find(kErase, at + 1);
-    ASSERT_NE(erased, std::string::npos) << "stage '" << s << "' not erased";
-    const std::string shown = text.substr(at, erased - at);
-    EXPECT_EQ(shown.find_first_of("\r\n", 1), std::string::npos) << "written before the erasure: " << shown;
+    const std::size_t next = text.find_first_of("\r\n", at + 1);
+    ASSERT_NE(next, std::string::npos) << "stage '" << s << "' not erased";
+    ASSERT_EQ(text[next], '\r') << "a new line after stage '" << s << "': " << text;
+    const bool erased = text.compare(next, kErase.size(), kErase) == 0;
+    const bool replaced = i + 1 < stages.size() && text.compare(next + 1, stages[i + 1].size(), stages[i + 1]) == 0;
+    EXPECT_TRUE(erased || replaced) << "stage '" << s << "' followed by: " << text.substr(next, 60);
+    EXPECT_EQ(text.find("\033[K", at), next - 3) << "stage '" << s << "' does not erase the rest of its line";
   }
 }
 
@@ -86,6 +93,39 @@ TEST(CliTerminal, SimulateShowsItsSetUpStagesAndErasesThem) {
   const std::size_t result = r.text.find("stopped: ");
   ASSERT_NE(result, std::string::npos) << r.text;
   EXPECT_LT(last, result);
+}
+
+// `args` on a terminal exits 0 after showing each of `stages` and erasing it, and `result`
+// comes after the last erasure, on a clean line.
+void expect_stages_before(const std::vector<std::string>& args, const std::vector<std::string>& stages,
+                          const std::string& result) {
+  const TerminalRun r = run_on_terminal(args);
+  if (!r.started) GTEST_SKIP() << "no pseudo-terminal here (forkpty failed)";
+  ASSERT_EQ(r.exit_code, 0) << r.text;
+  expect_stages_erased(r.text, stages);
+  const std::size_t at = r.text.find(result);
+  ASSERT_NE(at, std::string::npos) << r.text;
+  EXPECT_LT(r.text.rfind(kErase), at) << r.text;
+}
+
+TEST(CliTerminal, CurvatureShowsItsStagesAndErasesThem) {
+  const std::string mesh = (test::bundled_meshes_dir() / "sphere.obj").string();
+  const std::string out = (std::filesystem::temp_directory_path() / "gg_terminal_curvature.ply").string();
+  expect_stages_before({"curvature", mesh, "-o", out},
+                       {"reading " + mesh + "...", "computing the curvature of ", "writing " + out + "..."},
+                       "Gauss-Bonnet");
+  expect_stages_before({"curvature", mesh, "--method", "jet", "--json"},
+                       {"reading " + mesh + "...", "computing the curvature of ", "fitting the vertex jets of "},
+                       "\"gauss_bonnet\"");
+  std::filesystem::remove(out);
+}
+
+TEST(CliTerminal, InfoAndHolonomyShowTheirStagesAndEraseThem) {
+  const std::string mesh = (test::bundled_meshes_dir() / "sphere.obj").string();
+  expect_stages_before({"info", mesh}, {"reading " + mesh + "...", "counting the components and boundary loops of "},
+                       "Euler characteristic");
+  expect_stages_before({"holonomy", mesh, "--vertex", "0"},
+                       {"reading " + mesh + "...", "building the frames and transport maps of "}, "holonomy");
 }
 
 // simulate MESH at --position POSITION refused (exit 1) with `error` right after an erasure.

@@ -119,8 +119,11 @@ int run_compare(const CompareArgs& a) {
   if (mesh_file) {
     MeshArgs ma = a.mesh;
     ma.path = a.surface;
-    m = load_mesh_args(ma);
+    StageLine stage;  // on a terminal: what a big mesh is waiting for, erased after
+    m = load_mesh_args(ma, &stage);
+    stage.show("reconstructing the surface of " + std::to_string(m.mesh.num_faces()) + " faces...");
     reconstruction = std::make_unique<ReconstructedSurface>(ReconstructedSurface::build(m.mesh, o.jets));
+    stage.clear();
     reconstruction->set_label(std::filesystem::path(a.surface).filename().string());
   } else {
     GenerateOptions g;

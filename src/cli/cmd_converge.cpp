@@ -102,7 +102,8 @@ int run_converge(const ConvergeArgs& a) {
   if (mesh_file) {
     MeshArgs ma = a.mesh;
     ma.path = a.surface;
-    const LoadedMesh m = load_mesh_args(ma);
+    StageLine stage;  // on a terminal: "reading PATH...", erased once read
+    const LoadedMesh m = load_mesh_args(ma, &stage);
     mesh_converge_subdivisions(m.mesh.num_faces(), o);
     r = run_mesh_convergence_study(m.mesh, std::filesystem::path(a.surface).filename().string(), o);
   } else {

@@ -102,14 +102,19 @@ int run_curvature(const CurvatureArgs& args) {
   const OutputKind out_kind = output_kind(args.output);
   check_output_path(args.output, "-o");  // before reading a mesh that may be large
 
-  const LoadedMesh m = load_mesh_args(args.mesh);
+  // On a terminal: one transient line naming the stage a big mesh is waiting for, erased
+  // before the report (and by its destructor before an error message).
+  StageLine stage;
+  const LoadedMesh m = load_mesh_args(args.mesh, &stage);
   const HalfedgeMesh& mesh = m.mesh;
+  stage.show("computing the curvature of " + std::to_string(mesh.num_faces()) + " faces...");
   Curvature c = compute_curvature(mesh, {area});
   // --method jet: the K column (and the error, the colours) become the jets' K; the
   // Gauss-Bonnet balance stays the angle defect's (exact), beside sum K_jet A_v - 2 pi chi.
   std::optional<Jets> jets;
   JetColumns jet_columns;
   if (jet_method) {
+    stage.show("fitting the vertex jets of " + std::to_string(mesh.num_vertices()) + " vertices...");
     jets = fit_vertex_jets(mesh, jet_options);
     jet_columns = apply_jet_curvature(*jets, c);
   }
@@ -121,8 +126,10 @@ int run_curvature(const CurvatureArgs& args) {
   if (reference) err = compare_with_surface(mesh, c, *reference);
   const double range = symmetric_colour_range(mesh, c.curvature_density);
 
+  if (out_kind != OutputKind::none) stage.show("writing " + args.output + "...");
   if (out_kind == OutputKind::csv) write_csv(args.output, mesh, c, jet_out);
   if (out_kind == OutputKind::mesh) write_mesh_output(args.output, mesh, c, range, jet_out);
+  stage.clear();
 
   if (args.json) {
     nlohmann::json j = {{"vertices", mesh.num_vertices()},

@@ -118,13 +118,16 @@ void add_holonomy(CLI::App& app, Runner& run) {
       std::vector<Index> loop;
       if (!by_vertex) loop = read_loop_file(args->loop_path);
       const long long vertex = by_vertex ? parse_vertex(args->vertex) : -1;
-      const LoadedMesh m = load_mesh_args(args->mesh);
+      StageLine stage;  // on a terminal: what a big mesh is waiting for, erased before the report
+      const LoadedMesh m = load_mesh_args(args->mesh, &stage);
       const HalfedgeMesh& mesh = m.mesh;
       if (by_vertex && (vertex < 0 || vertex >= (long long)mesh.num_vertices()))
         throw InputError("--vertex " + args->vertex + " is out of range (the mesh has " +
                          std::to_string(mesh.num_vertices()) + " vertices)");
+      stage.show("building the frames and transport maps of " + std::to_string(mesh.num_faces()) + " faces...");
       const FaceFrames frames = FaceFrames::build(mesh);
       const FaceTransport transport = FaceTransport::build(mesh, frames);
+      stage.clear();
       LoopHolonomy h;
       try {
         h = by_vertex ? vertex_ring_holonomy(mesh, frames, transport, Index(vertex))

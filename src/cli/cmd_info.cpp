@@ -56,8 +56,11 @@ void add_info(CLI::App& app, Runner& run) {
   sub->add_flag("--json", args->json, "One JSON object on stdout");
   sub->callback([args, &run] {
     run = [args] {
-      const LoadedMesh m = load_mesh_args(args->mesh);
+      StageLine stage;  // on a terminal: what a big mesh is waiting for, erased before the report
+      const LoadedMesh m = load_mesh_args(args->mesh, &stage);
+      stage.show("counting the components and boundary loops of " + std::to_string(m.mesh.num_faces()) + " faces...");
       const MeshInfo info = mesh_info(m.mesh);
+      stage.clear();
       if (args->json)
         print_json(nlohmann::json::parse(report::info_json(m)));  // report/report.h: the same as Python's info()
       else

@@ -113,13 +113,16 @@ int run_view(const ViewArgs& a) {
   check_output_path(a.output, "-o");
   view::require_three();
 
-  const LoadedMesh m = load_mesh_args(a.mesh);
+  StageLine stage;  // on a terminal: what a big mesh is waiting for, erased before the report
+  const LoadedMesh m = load_mesh_args(a.mesh, &stage);
   std::vector<view::ViewPath> paths;
   for (std::size_t k = 0; k < a.simulate.size(); ++k)
     paths.push_back({"simulate " + a.simulate[k], run_simulate_child(a, a.simulate[k], m.mesh.num_faces(), int(k))});
   for (const std::string& p : a.paths) paths.push_back({p, read_path_csv(p, m.mesh.num_faces())});
   o.title = a.title.empty() ? std::filesystem::path(a.mesh.path).filename().string() : a.title;
+  stage.show("writing " + a.output + "...");
   const std::size_t bytes = view::write_view_page(a.output, m.mesh, paths, o);
+  stage.clear();
   std::printf("wrote %s (%.1f MB: %u faces, %zu path(s)); open it in a browser (offline, file://)\n",
               a.output.c_str(), double(bytes) / 1e6, unsigned(m.mesh.num_faces()), paths.size());
   return 0;
