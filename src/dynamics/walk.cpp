@@ -217,13 +217,14 @@ double WalkSurface::energy_in_slot(const WalkState& st, Index w) const {
   return kinetic - disk_.mass * height;
 }
 
+// The slot is looked up only when the potential reads it (with gravity).
 double WalkSurface::energy(const WalkState& st) const {
-  return acceleration_.empty() ? energy_in_slot(st, kInvalidIndex) : energy_in_slot(st, slot_of_face(st.face));
+  return energy_in_slot(st, acceleration_.empty() ? kInvalidIndex : slot_of_face(st.face));
 }
 
 double WalkSurface::energy(const WalkSample& s) const {
-  if (acceleration_.empty()) return energy_in_slot(s.state, kInvalidIndex);
-  return energy_in_slot(s.state, s.slot == kInvalidIndex ? slot_of_face(s.state.face) : s.slot);
+  const bool lookup = !acceleration_.empty() && s.slot == kInvalidIndex;
+  return energy_in_slot(s.state, lookup ? slot_of_face(s.state.face) : s.slot);
 }
 
 namespace {

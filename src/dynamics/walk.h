@@ -295,7 +295,7 @@ class WalkSurface {
   std::vector<std::uint64_t, UninitAllocator<std::uint64_t>> ahead_;  // F, slot order
   double max_band_ = 0;
 
-  double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known
+  double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known (read only with gravity)
   // Fills ahead_ from the twins (walk.cpp); the last step of build().
   void fill_lookahead();
 };
