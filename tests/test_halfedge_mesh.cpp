@@ -9,8 +9,10 @@
 #include <map>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "core/error.h"
+#include "mesh/edge_table.h"
 #include "mesh/halfedge_mesh.h"
 #include "mesh/load.h"
 #include "mesh/mesh_info.h"
@@ -72,6 +74,31 @@ void check_invariants(const HalfedgeMesh& m, const TriangleSoup& soup) {
   }
   EXPECT_EQ(m.num_edges(), undirected.size());
   EXPECT_EQ(m.num_boundary_halfedges(), boundary);
+  // The edge numbering, built on first use: the e-th edge in (smaller end, larger end)
+  // order (the std::set's order), its halfedge the lowest interior one on it, and the
+  // numbers EdgeTable::build gives (what the mesh stored before it was made lazy).
+  const EdgeIndex& x = m.edge_index();
+  ASSERT_TRUE(m.has_edge_index());
+  ASSERT_EQ(x.edge_halfedge.size(), undirected.size());
+  ASSERT_EQ(x.edge_of_halfedge.size(), m.num_halfedges());
+  {
+    Index e = 0;
+    for (const auto& [a, b] : undirected) {
+      const Index h = x.edge_halfedge[e];
+      ASSERT_LT(h, m.num_interior_halfedges());
+      EXPECT_EQ(std::min(m.tail(h), m.head(h)), a) << "edge " << e;
+      EXPECT_EQ(std::max(m.tail(h), m.head(h)), b) << "edge " << e;
+      const Index t = m.twin(h);
+      EXPECT_TRUE(m.is_boundary_halfedge(t) || t > h) << "edge " << e << ": not its lowest halfedge";
+      EXPECT_EQ(x.edge_of_halfedge[h], e);
+      EXPECT_EQ(x.edge_of_halfedge[t], e);
+      ++e;
+    }
+    const EdgeTable table = EdgeTable::build(soup);
+    ASSERT_EQ(table.num_edges(), m.num_edges());
+    for (Index k = 0; k < table.num_edges(); ++k) EXPECT_EQ(m.edge_halfedge(k), table.corners[table.offsets[k]]);
+    for (Index h = 0; h < m.num_interior_halfedges(); ++h) EXPECT_EQ(m.edge(h), table.corner_edge[h]);
+  }
 
   for (Index h = 0; h < m.num_halfedges(); ++h) {
     ASSERT_LT(m.twin(h), m.num_halfedges());
@@ -104,11 +131,15 @@ void check_invariants(const HalfedgeMesh& m, const TriangleSoup& soup) {
   }
 }
 
-// mesh_extent: the same values as mesh_info's, bit for bit; the box and the shortest and
-// longest edges also from the triangles directly (min and max are exact in any order),
-// the mean to 1e-12 (another summation order).
+// mesh_extent: the same values as mesh_info's, bit for bit, but the mean (summed in
+// halfedge order, not edge order: 1e-12 relative bounds the two roundings, each within
+// n eps of the exact sum for n < 1e4 edges); the box and the shortest and longest edges
+// also from the triangles directly (min and max are exact in any order), the mean to
+// 1e-12 (another summation order). mesh_extent builds no edge index.
 void check_extent(const HalfedgeMesh& m) {
+  const bool had_index = m.has_edge_index();
   const MeshExtent x = mesh_extent(m);
+  EXPECT_EQ(m.has_edge_index(), had_index) << "mesh_extent built the edge index";
   const MeshInfo info = mesh_info(m);
   const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
   for (int k = 0; k < 3; ++k) {
@@ -116,7 +147,7 @@ void check_extent(const HalfedgeMesh& m) {
     EXPECT_EQ(bits(x.bbox_max[k]), bits(info.bbox_max[k]));
   }
   EXPECT_EQ(bits(x.min_edge_length), bits(info.min_edge_length));
-  EXPECT_EQ(bits(x.mean_edge_length), bits(info.mean_edge_length));
+  EXPECT_NEAR(x.mean_edge_length, info.mean_edge_length, 1e-12 * info.mean_edge_length);
   EXPECT_EQ(bits(x.max_edge_length), bits(info.max_edge_length));
   if (m.num_faces() == 0) return;
   Vec3 lo = m.position(m.triangle(0)[0]), hi = lo;
@@ -167,8 +198,9 @@ TEST(HalfedgeMesh, InvariantsAndTopologyOnGeneratedSoups) {
       SCOPED_TRACE(std::string(c.name) + " seed " + std::to_string(seed));
       const TriangleSoup s = seed == 0 ? c.soup : shuffled(c.soup, seed);
       const HalfedgeMesh m = HalfedgeMesh::build(s);
-      check_invariants(m, s);
+      EXPECT_FALSE(m.has_edge_index());  // built on first use only
       check_extent(m);
+      check_invariants(m, s);
       const MeshInfo info = mesh_info(m);
       EXPECT_EQ(info.euler_characteristic, c.chi);
       EXPECT_EQ(info.components.size(), c.components);
@@ -176,6 +208,39 @@ TEST(HalfedgeMesh, InvariantsAndTopologyOnGeneratedSoups) {
       EXPECT_EQ(info.genus, c.genus);
       EXPECT_EQ(info.closed, c.boundary_loops == 0);
     }
+  }
+}
+
+// The lazy edge index under concurrent first use, copies and moves: every thread sees the
+// one index (the same array), a copy of a mesh carries its own equal copy (or none, if
+// none was built: then it builds the same one), a move takes it.
+TEST(HalfedgeMesh, EdgeIndexIsBuiltOnceAndTravelsWithTheMesh) {
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.name);
+    const HalfedgeMesh m = HalfedgeMesh::build(c.soup);
+    const HalfedgeMesh unbuilt_copy = m;
+    std::vector<const EdgeIndex*> seen(8, nullptr);
+    {
+      std::vector<std::thread> threads;
+      for (std::size_t i = 0; i < seen.size(); ++i) threads.emplace_back([&, i] { seen[i] = &m.edge_index(); });
+      for (auto& t : threads) t.join();
+    }
+    for (const EdgeIndex* p : seen) EXPECT_EQ(p, seen[0]);
+    EXPECT_FALSE(unbuilt_copy.has_edge_index());
+    EXPECT_EQ(unbuilt_copy.edge_index().edge_halfedge, m.edge_index().edge_halfedge);
+    EXPECT_EQ(unbuilt_copy.edge_index().edge_of_halfedge, m.edge_index().edge_of_halfedge);
+    HalfedgeMesh copy = m;
+    ASSERT_TRUE(copy.has_edge_index());
+    EXPECT_NE(&copy.edge_index(), &m.edge_index());
+    EXPECT_EQ(copy.edge_index().edge_of_halfedge, m.edge_index().edge_of_halfedge);
+    const EdgeIndex* const own = &copy.edge_index();
+    HalfedgeMesh moved = std::move(copy);
+    EXPECT_EQ(&moved.edge_index(), own);
+    HalfedgeMesh assigned;
+    assigned = moved;
+    EXPECT_EQ(assigned.edge_index().edge_halfedge, m.edge_index().edge_halfedge);
+    assigned = std::move(moved);
+    EXPECT_EQ(&assigned.edge_index(), own);
   }
 }
 
@@ -259,8 +324,9 @@ TEST(HalfedgeMesh, InvariantsOnSharedMeshes) {
     SCOPED_TRACE(path.filename().string());
     try {
       const LoadedMesh lm = load_mesh(path);
-      check_invariants(lm.mesh, lm.mesh.soup());
+      EXPECT_FALSE(lm.mesh.has_edge_index());  // a load does not build it
       check_extent(lm.mesh);
+      check_invariants(lm.mesh, lm.mesh.soup());
       ++built;
     } catch (const InputError&) {
       // Refused meshes are covered by the validation tests.

@@ -154,8 +154,9 @@ std::vector<double> curvature_density(const HalfedgeMesh& mesh, const std::vecto
   if (!any_boundary) return k;
   // Boundary vertices: sum Theta_u / sum A_u over interior neighbours u, each edge once.
   std::vector<double> num(nv, 0.0), den(nv, 0.0);
-  for (Index e = 0; e < mesh.num_edges(); ++e) {
-    const Index h = mesh.edge_halfedge(e);
+  // In edge order (each vertex's sums in that order): the mesh's edge index, built here
+  // on first use.
+  for (const Index h : mesh.edge_index().edge_halfedge) {
     const Index a = mesh.tail(h), b = mesh.head(h);
     if (boundary[a] && !boundary[b]) { num[a] += angle_defect[b]; den[a] += vertex_area[b]; }
     if (boundary[b] && !boundary[a]) { num[b] += angle_defect[a]; den[b] += vertex_area[a]; }
@@ -185,7 +186,7 @@ Curvature compute_curvature(const HalfedgeMesh& mesh, const CurvatureOptions& op
   std::vector<long> chi(comps.count, 0);
   std::vector<CompensatedSum> defect(comps.count), turning(comps.count);
   for (Index f = 0; f < nf; ++f) ++chi[comps.component[f]];
-  for (Index e = 0; e < mesh.num_edges(); ++e) --chi[comps.component[mesh.edge_halfedge(e) / 3]];
+  mesh.for_each_edge_halfedge([&](Index h) { --chi[comps.component[h / 3]]; });  // a count: any order
   c.vertex_component.assign(nv, kInvalidIndex);
   CompensatedSum total_defect, total_turning;
   for (Index v = 0; v < nv; ++v) {

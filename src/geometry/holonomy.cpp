@@ -120,10 +120,9 @@ void fill_enclosed_region(const HalfedgeMesh& mesh, const FaceFrames& frames, co
   // Euler characteristic of the subcomplex spanned by the left vertices, onto which
   // the left region retracts.
   long long e_left = 0, f_left = 0;
-  for (Index e = 0; e < mesh.num_edges(); ++e) {
-    const Index h = mesh.edge_halfedge(e);
+  mesh.for_each_edge_halfedge([&](Index h) {  // a count: any order
     if (side[mesh.tail(h)] == 1 && side[mesh.head(h)] == 1) ++e_left;
-  }
+  });
   for (Index f = 0; f < mesh.num_faces(); ++f) {
     const Triangle& t = mesh.triangle(f);
     if (side[t[0]] == 1 && side[t[1]] == 1 && side[t[2]] == 1) ++f_left;

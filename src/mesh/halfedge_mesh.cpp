@@ -65,19 +65,12 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   // The big arrays on huge pages (io/huge_pages.h): first-touching them page by page
   // was a fifth of loading a 1.31M-face mesh on the project's VM.
   reserve_huge(m.twin_, ni + nb);
-  reserve_huge(m.edge_halfedge_, ne);
   m.twin_.assign(ni + nb, kInvalidIndex);
-  m.edge_halfedge_.resize(ne);
   m.boundary_next_.assign(nb, kInvalidIndex);
   m.boundary_prev_.assign(nb, kInvalidIndex);
-  if (owned != nullptr) {
-    m.edge_ = std::move(owned->corner_edge);  // edge of interior halfedge h = corner_edge[h]
-    m.edge_.resize(ni + nb);
-  } else {
-    reserve_huge(m.edge_, ni + nb);
-    m.edge_.resize(ni + nb);
-    for (Index h = 0; h < ni; ++h) m.edge_[h] = et.corner_edge[h];
-  }
+  // The table's edge numbering is not kept: the mesh builds it again when asked
+  // (build_edge_index, the same numbers). Boundary halfedges are numbered in edge order.
+  if (owned != nullptr) std::vector<Index>().swap(owned->corner_edge);
 
   // Twins; a boundary halfedge for each edge with one face. Its tail is the interior
   // halfedge's head.
@@ -86,7 +79,6 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   Index next_b = ni;
   for (Index e = 0; e < ne; ++e) {
     const Index* c = et.corners.data() + et.offsets[e];
-    m.edge_halfedge_[e] = c[0];
     if (et.valence(e) == 2) {
       if (corner_tail(soup, c[0]) == corner_tail(soup, c[1]))
         throw InputError("inconsistent orientation: faces " + std::to_string(c[0] / 3) + " and " +
@@ -99,7 +91,6 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
       m.twin_[c[0]] = b;
       m.twin_[b] = c[0];
       const Index tail = m.boundary_tail_[b - ni] = corner_head(soup, c[0]);
-      m.edge_[b] = e;
       Index& slot = boundary_out[tail];
       if (slot != kInvalidIndex)
         throw InputError("non-manifold vertex " + std::to_string(tail) +
@@ -149,6 +140,60 @@ HalfedgeMesh HalfedgeMesh::build_impl(TriangleSoup soup, const EdgeTable& et, Ed
   }
   m.positions_ = std::move(soup.positions);
   return m;
+}
+
+// The numbering EdgeTable::build gives (edges by (smaller end, larger end); an edge's
+// halfedge its lowest interior one), from the mesh alone: each edge once through its
+// lowest interior halfedge (twin above it), counting-sorted by its smaller end, each
+// vertex's few edges then ordered by the larger end. No two edges share both ends (the
+// table would have made them one non-manifold edge, which build() refuses).
+EdgeIndex HalfedgeMesh::build_edge_index() const {
+  const Index nv = num_vertices(), ne = num_edges();
+  EdgeIndex x;
+  std::vector<Index> start(std::size_t(nv) + 1, 0);
+  auto ends = [&](Index h) {
+    const Triangle& t = triangles_[h / 3];
+    const Index a = t[h % 3], b = t[(h % 3 + 1) % 3];  // tail and head
+    return a < b ? std::pair<Index, Index>{a, b} : std::pair<Index, Index>{b, a};
+  };
+  for_each_edge_halfedge([&](Index h) { ++start[ends(h).first + 1]; });
+  for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+  x.edge_halfedge.resize(ne);
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for_each_edge_halfedge([&](Index h) { x.edge_halfedge[fill[ends(h).first]++] = h; });
+  }
+  for (Index v = 0; v < nv; ++v) {
+    Index* const b = x.edge_halfedge.data() + start[v];
+    Index* const e = x.edge_halfedge.data() + start[v + 1];
+    // Insertion sort by the larger end (a vertex has a handful of edges starting at it).
+    for (Index* i = b + (b != e); i < e; ++i)
+      for (Index* j = i; j > b && ends(*(j - 1)).second > ends(*j).second; --j) std::swap(*(j - 1), *j);
+  }
+  x.edge_of_halfedge.resize(num_halfedges());
+  for (Index e = 0; e < ne; ++e) {
+    const Index h = x.edge_halfedge[e];
+    x.edge_of_halfedge[h] = e;
+    x.edge_of_halfedge[twin_[h]] = e;
+  }
+  return x;
+}
+
+LazyEdgeIndex::LazyEdgeIndex(const LazyEdgeIndex& other) {
+  if (const EdgeIndex* p = other.get()) index_.store(new EdgeIndex(*p));
+}
+
+LazyEdgeIndex& LazyEdgeIndex::operator=(const LazyEdgeIndex& other) {
+  if (this != &other) {
+    const EdgeIndex* p = other.get();
+    delete index_.exchange(p ? new EdgeIndex(*p) : nullptr);
+  }
+  return *this;
+}
+
+LazyEdgeIndex& LazyEdgeIndex::operator=(LazyEdgeIndex&& other) noexcept {
+  if (this != &other) delete index_.exchange(other.index_.exchange(nullptr));
+  return *this;
 }
 
 }  // namespace gg

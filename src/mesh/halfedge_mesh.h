@@ -10,6 +10,9 @@
 // repeated vertex. mesh/validate.h reports what breaks those; build() refuses them.
 #pragma once
 
+#include <atomic>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -18,6 +21,41 @@
 namespace gg {
 
 struct EdgeTable;
+
+// The edge numbering of a HalfedgeMesh (edges ordered by (smaller end, larger end), as
+// EdgeTable numbers them): the edge of each halfedge, and the lowest interior halfedge
+// of each edge.
+struct EdgeIndex {
+  std::vector<Index> edge_of_halfedge;  // interior + boundary halfedges
+  std::vector<Index> edge_halfedge;     // per edge
+};
+
+// Built on first use, once, by whichever thread asks first (the others wait); kept from
+// then on. A copy of the owner copies it if it is built; a move takes it.
+class LazyEdgeIndex {
+ public:
+  LazyEdgeIndex() = default;
+  LazyEdgeIndex(const LazyEdgeIndex& other);
+  LazyEdgeIndex(LazyEdgeIndex&& other) noexcept : index_(other.index_.exchange(nullptr)) {}
+  LazyEdgeIndex& operator=(const LazyEdgeIndex& other);
+  LazyEdgeIndex& operator=(LazyEdgeIndex&& other) noexcept;
+  ~LazyEdgeIndex() { delete index_.load(); }
+
+  const EdgeIndex* get() const { return index_.load(std::memory_order_acquire); }
+  template <class Build>
+  const EdgeIndex& get_or_build(Build&& build) const {
+    if (const EdgeIndex* p = get()) return *p;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const EdgeIndex* p = index_.load(std::memory_order_relaxed)) return *p;
+    auto made = std::make_unique<EdgeIndex>(build());
+    index_.store(made.get(), std::memory_order_release);
+    return *made.release();
+  }
+
+ private:
+  mutable std::atomic<EdgeIndex*> index_{nullptr};
+  mutable std::mutex mutex_;
+};
 
 class HalfedgeMesh {
  public:
@@ -34,7 +72,8 @@ class HalfedgeMesh {
 
   Index num_vertices() const { return Index(positions_.size()); }
   Index num_faces() const { return Index(triangles_.size()); }
-  Index num_edges() const { return Index(edge_halfedge_.size()); }
+  // Every edge has two halfedges (a boundary edge's second one is a boundary halfedge).
+  Index num_edges() const { return num_halfedges() / 2; }
   Index num_halfedges() const { return Index(twin_.size()); }  // interior + boundary
   Index num_interior_halfedges() const { return 3 * num_faces(); }
   Index num_boundary_halfedges() const { return num_halfedges() - num_interior_halfedges(); }
@@ -55,14 +94,31 @@ class HalfedgeMesh {
     return is_boundary_halfedge(h) ? boundary_tail_[h - 3 * num_faces()] : triangles_[h / 3][h % 3];
   }
   Index head(Index h) const { return tail(twin_[h]); }
-  Index edge(Index h) const { return edge_[h]; }
+  // The edge of halfedge h. The edge numbering (edge, edge_halfedge, edge_index) is built
+  // on the first call that needs it, not with the mesh: 18 bytes per face that a walk,
+  // the curvature and the field models never read (docs/performance.md, "Sixth pass").
+  // Thread-safe; the first call costs a pass over the halfedges and a bucket sort.
+  Index edge(Index h) const { return edge_index().edge_of_halfedge[h]; }
   // Corner i of face f: the halfedge leaving that corner.
   static Index halfedge(Index f, int i) { return 3 * f + Index(i); }
 
   // --- edges -----------------------------------------------------------------------
   // An interior halfedge on edge e (the only one if e is a boundary edge).
-  Index edge_halfedge(Index e) const { return edge_halfedge_[e]; }
-  bool is_boundary_edge(Index e) const { return is_boundary_halfedge(twin_[edge_halfedge_[e]]); }
+  Index edge_halfedge(Index e) const { return edge_index().edge_halfedge[e]; }
+  bool is_boundary_edge(Index e) const { return is_boundary_halfedge(twin_[edge_halfedge(e)]); }
+  // Both arrays (for loops over every edge: one lookup of the lazy index, not one per edge).
+  const EdgeIndex& edge_index() const {
+    return edges_.get_or_build([this] { return build_edge_index(); });
+  }
+  // Whether the edge numbering has been built (for tests and memory accounting).
+  bool has_edge_index() const { return edges_.get() != nullptr; }
+  // Calls fn(h) for the lowest interior halfedge h of each edge, in halfedge order (not the
+  // edge numbering's order; needs no edge index).
+  template <class Fn>
+  void for_each_edge_halfedge(Fn&& fn) const {
+    for (Index h = 0, n = num_interior_halfedges(); h < n; ++h)
+      if (twin_[h] > h) fn(h);
+  }
 
   // --- vertices --------------------------------------------------------------------
   // An outgoing interior halfedge of v, kInvalidIndex if v is isolated. For a boundary
@@ -100,14 +156,14 @@ class HalfedgeMesh {
 
  private:
   static HalfedgeMesh build_impl(TriangleSoup soup, const EdgeTable& edges, EdgeTable* owned);
+  EdgeIndex build_edge_index() const;
   std::vector<Vec3> positions_;
   std::vector<Triangle> triangles_;
   std::vector<Index> twin_;
   std::vector<Index> boundary_tail_;  // indexed by h - 3F
-  std::vector<Index> edge_;
   std::vector<Index> boundary_next_, boundary_prev_;  // indexed by h - 3F
-  std::vector<Index> edge_halfedge_;
   std::vector<Index> vertex_halfedge_;
+  LazyEdgeIndex edges_;
 };
 
 }  // namespace gg

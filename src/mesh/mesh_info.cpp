@@ -52,17 +52,25 @@ namespace {
 // The edge pass (lengths: sum, min, max, in edge order) and the vertex pass (the bounding
 // box of the used vertices, in vertex order) of mesh_info and mesh_extent, one loop each;
 // on_edge(h) and on_vertex(v) add what the caller counts per edge and per used vertex.
+// in_edge_order: the sum in the mesh's edge numbering (mesh_info: `info` has always reported
+// that mean; it builds the mesh's edge index); else in halfedge order (mesh_extent: the
+// same min and max, the mean rounded another way, no edge index built).
 template <class OnEdge, class OnVertex>
-MeshExtent extent_passes(const HalfedgeMesh& mesh, Index& isolated, OnEdge&& on_edge, OnVertex&& on_vertex) {
+MeshExtent extent_passes(const HalfedgeMesh& mesh, bool in_edge_order, Index& isolated, OnEdge&& on_edge,
+                         OnVertex&& on_vertex) {
   MeshExtent x;
   double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (Index e = 0; e < mesh.num_edges(); ++e) {
-    const Index h = mesh.edge_halfedge(e);
+  auto edge = [&](Index h) {
     on_edge(h);
     const double len = norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
     sum += len;
     lo = std::min(lo, len);
     hi = std::max(hi, len);
+  };
+  if (in_edge_order) {
+    for (const Index h : mesh.edge_index().edge_halfedge) edge(h);
+  } else {
+    mesh.for_each_edge_halfedge(edge);
   }
   bool first = true;
   for (Index v = 0; v < mesh.num_vertices(); ++v) {
@@ -93,7 +101,7 @@ MeshExtent extent_passes(const HalfedgeMesh& mesh, Index& isolated, OnEdge&& on_
 
 MeshExtent mesh_extent(const HalfedgeMesh& mesh) {
   Index isolated = 0;
-  return extent_passes(mesh, isolated, [](Index) {}, [](Index) {});
+  return extent_passes(mesh, false, isolated, [](Index) {}, [](Index) {});
 }
 
 MeshInfo mesh_info(const HalfedgeMesh& mesh) {
@@ -117,7 +125,7 @@ MeshInfo mesh_info(const HalfedgeMesh& mesh) {
   // (extent_passes). With one component (the common case) the counts need no lookup.
   const bool single = fc.count == 1;
   const MeshExtent x = extent_passes(
-      mesh, info.isolated_vertices,
+      mesh, true, info.isolated_vertices,
       [&](Index h) {
         if (!single) ++info.components[fc.component[mesh.face(h)]].edges;
       },

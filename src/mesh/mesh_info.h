@@ -46,13 +46,14 @@ std::vector<std::vector<Index>> boundary_loops(const HalfedgeMesh& mesh);
 
 MeshInfo mesh_info(const HalfedgeMesh& mesh);
 
-// The size facts alone (the same values as mesh_info's, bit for bit), without the
-// components, areas and boundary loops: for a caller that needs only the scale of a mesh
-// (simulate's start and crossing guards).
+// The size facts alone, without the components, areas and boundary loops: for a caller
+// that needs only the scale of a mesh (simulate's start and crossing guards).
 struct MeshExtent {
   double min_edge_length = 0, mean_edge_length = 0, max_edge_length = 0;
   Vec3 bbox_min, bbox_max;
 };
+// The edges in halfedge order: min and max as mesh_info's, the mean rounded another way
+// (the sum's order), and the mesh's edge index is not built (18 bytes per face).
 MeshExtent mesh_extent(const HalfedgeMesh& mesh);
 
 }  // namespace gg

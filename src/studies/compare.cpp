@@ -161,10 +161,8 @@ CompareResult compare_with_surface(const Surface& surface, const HalfedgeMesh& m
   r.faces = mesh.num_faces();
   {
     double sum = 0;  // mean over edges (each once)
-    for (Index e = 0; e < mesh.num_edges(); ++e) {
-      const Index h = mesh.edge_halfedge(e);
+    for (const Index h : mesh.edge_index().edge_halfedge)  // in edge order (the sum's order)
       sum += norm(mesh.position(mesh.head(h)) - mesh.position(mesh.tail(h)));
-    }
     r.mean_edge_length = mesh.num_edges() ? sum / mesh.num_edges() : 0;
   }
 
