@@ -3,8 +3,11 @@
 #include <array>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "geometry/curvature.h"
@@ -219,6 +222,41 @@ TEST(FieldModel, GalerkinOnAFlatPatchIsZeroAndOnASphereNearOne) {
     if (previous > 0) EXPECT_GT(kmax, 0.5 * previous) << level;
     previous = kmax;
     EXPECT_NEAR(weighted / area, 4 * std::acos(-1.0) / area, 1e-12);
+  }
+}
+
+// FieldArrays::values keeps the values bit for bit and the totals, and nothing else: the
+// arrays are empty, flux(f) refuses, for every model on every test mesh (and from_face_flux).
+TEST(FieldModel, ValuesOnlyKeepsTheSameValuesAndTotals) {
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  auto expect_same_values = [&](const FieldModel& all, const FieldModel& lean, Index nf) {
+    EXPECT_TRUE(all.keeps_all_arrays());
+    EXPECT_FALSE(lean.keeps_all_arrays());
+    for (Index f = 0; f < nf; ++f) {
+      const auto a = all.face_corners(f), b = lean.face_corners(f);
+      for (int i = 0; i < 3; ++i) ASSERT_EQ(bits(a[i]), bits(b[i])) << "face " << f;
+      ASSERT_EQ(bits(all.face_mean(f)), bits(lean.face_mean(f))) << "face " << f;
+    }
+    EXPECT_EQ(bits(all.total_flux()), bits(lean.total_flux()));
+    EXPECT_EQ(bits(all.total_vertex_measure()), bits(lean.total_vertex_measure()));
+    EXPECT_EQ(bits(all.galerkin_residual()), bits(lean.galerkin_residual()));
+    EXPECT_TRUE(lean.face_flux().empty());
+    EXPECT_TRUE(lean.vertex_measure().empty());
+    EXPECT_TRUE(lean.vertex_values().empty());
+    if (nf > 0) EXPECT_THROW(lean.flux(0), std::logic_error);
+  };
+  for (const auto& m : test_meshes()) {
+    SCOPED_TRACE(m.name);
+    for (FieldModelKind kind : kAll) {
+      SCOPED_TRACE(to_string(kind));
+      expect_same_values(FieldModel::build(m.mesh, kind), FieldModel::build(m.mesh, kind, FieldArrays::values),
+                         m.mesh.num_faces());
+    }
+    const FieldModel face = FieldModel::build(m.mesh, FieldModelKind::face);
+    const std::vector<double> flux(face.face_flux().begin(), face.face_flux().end());
+    expect_same_values(FieldModel::from_face_flux(m.mesh, FieldModelKind::jet, flux),
+                       FieldModel::from_face_flux(m.mesh, FieldModelKind::jet, flux, FieldArrays::values),
+                       m.mesh.num_faces());
   }
 }
 

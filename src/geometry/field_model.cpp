@@ -4,6 +4,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/error.h"
 #include "geometry/compensated_sum.h"
@@ -130,7 +132,23 @@ std::vector<double> FieldModel::corner_values() const {
   return out;
 }
 
-FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux) {
+void FieldModel::throw_values_only(const char* what) {
+  throw std::logic_error(std::string("FieldModel::") + what +
+                         ": the model was built with FieldArrays::values (values and totals only)");
+}
+
+void FieldModel::keep_values_only() {
+  const std::size_t freed =
+      sizeof(double) * (face_flux_.capacity() + vertex_measure_.capacity() + vertex_values_.capacity());
+  decltype(face_flux_)().swap(face_flux_);
+  std::vector<double>().swap(vertex_measure_);
+  std::vector<double>().swap(vertex_values_);
+  arrays_ = FieldArrays::values;
+  release_freed_memory(freed);  // before the caller's next big arrays (the walk's records)
+}
+
+FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux,
+                                      FieldArrays arrays) {
   const Index nv = mesh.num_vertices(), nf = mesh.num_faces();
   if (flux.size() != nf) throw InputError("field model: one flux per face expected");
   FieldModel fm;
@@ -158,10 +176,11 @@ FieldModel FieldModel::from_face_flux(const HalfedgeMesh& mesh, FieldModelKind k
   fm.face_flux_.assign(flux.begin(), flux.end());
   fm.total_flux_ = compensated_total(fm.face_flux_);
   fm.total_vertex_measure_ = compensated_total(fm.vertex_measure_);
+  if (arrays == FieldArrays::values) fm.keep_values_only();
   return fm;
 }
 
-FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
+FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind, FieldArrays arrays) {
   if (needs_surface(kind))
     throw InputError(std::string("field model ") + to_string(kind) +
                      " is built from a surface (the reconstruction or --reference), not from the mesh alone");
@@ -173,6 +192,7 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
     fm.face_flux_.assign(nf, 0.0);
     fm.vertex_measure_.assign(nv, 0.0);
     fm.vertex_values_.assign(nv, 0.0);
+    if (arrays == FieldArrays::values) fm.keep_values_only();
     return fm;
   }
 
@@ -236,7 +256,11 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind) {
                                               base.barycentric_area.capacity()) +
                             sizeof(VertexAccumulator) * std::size_t(nv);  // and compute_angle_defect_and_area's
   base = AngleDefectAndArea{};
-  release_freed_memory(freed);  // before the caller's next big arrays (the walk's records)
+  if (arrays == FieldArrays::values) {
+    fm.keep_values_only();  // which trims the heap after all of it
+  } else {
+    release_freed_memory(freed);  // before the caller's next big arrays (the walk's records)
+  }
   return fm;
 }
 

@@ -54,6 +54,14 @@ std::vector<FieldModelKind> parse_field_model_kinds(const std::string& name);
 std::vector<FieldModelKind> parse_field_list(const std::string& text, bool analytic_surface);
 const char* to_string(FieldModelKind kind);
 
+// What a FieldModel keeps once built. `all`: everything below. `values`: only what a walk
+// reads (face_corners, field_at, face_mean) and the scalar totals; face_flux(),
+// vertex_measure() and vertex_values() are then empty and flux(f) throws std::logic_error.
+// For a caller that walks a big mesh and reads nothing else (`simulate`): 16 bytes per face
+// less for face, vertex, jet and exact (docs/performance.md, "Sixth pass"). The values are
+// the same bits either way.
+enum class FieldArrays { all, values };
+
 class FieldModel {
  public:
   FieldModel() = default;
@@ -61,10 +69,11 @@ class FieldModel {
   // Computes the barycentric curvature of the mesh and the model's field. galerkin
   // throws InputError if the mass matrix cannot be factorised; jet and exact throw
   // InputError (they need a surface: from_face_flux).
-  static FieldModel build(const HalfedgeMesh& mesh, FieldModelKind kind);
+  static FieldModel build(const HalfedgeMesh& mesh, FieldModelKind kind, FieldArrays arrays = FieldArrays::all);
   // A field constant in each face, B_f = flux[f] / A_f (jet, exact). Throws InputError for
   // a flux array of the wrong size or a non-finite flux.
-  static FieldModel from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux);
+  static FieldModel from_face_flux(const HalfedgeMesh& mesh, FieldModelKind kind, std::vector<double> flux,
+                                   FieldArrays arrays = FieldArrays::all);
 
   FieldModelKind kind() const { return kind_; }
   // True for face and vertex: the field is one value per face (the in-face motion is a
@@ -95,7 +104,12 @@ class FieldModel {
     return (c[0] + c[1] + c[2]) / 3.0;
   }
   // Flux Phi_f = integral of the field over face f = A_f * face_mean(f).
-  double flux(Index f) const { return face_flux_[f]; }
+  double flux(Index f) const {
+    if (!keeps_all_arrays()) throw_values_only("flux");
+    return face_flux_[f];
+  }
+  // False when built with FieldArrays::values.
+  bool keeps_all_arrays() const { return arrays_ == FieldArrays::all; }
 
   // --- whole arrays ------------------------------------------------------------------
   std::vector<double> corner_values() const;                                  // 3F (a copy)
@@ -112,7 +126,11 @@ class FieldModel {
   double galerkin_residual() const { return galerkin_residual_; }
 
  private:
+  [[noreturn]] static void throw_values_only(const char* what);
+  // FieldArrays::values: frees the arrays the walk does not read (after the totals).
+  void keep_values_only();
   FieldModelKind kind_ = FieldModelKind::face;
+  FieldArrays arrays_ = FieldArrays::all;
   // The two face arrays are filled without a zero fill first (build(), in parallel blocks).
   // values_: F values (constant_in_face()) or 3F corner values.
   std::vector<double, UninitAllocator<double>> values_;

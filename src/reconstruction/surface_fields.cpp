@@ -9,8 +9,9 @@
 
 namespace gg {
 
-FieldModel build_field_model(const HalfedgeMesh& mesh, FieldModelKind kind, const FieldSources& sources) {
-  if (!needs_surface(kind)) return FieldModel::build(mesh, kind);
+FieldModel build_field_model(const HalfedgeMesh& mesh, FieldModelKind kind, const FieldSources& sources,
+                             FieldArrays arrays) {
+  if (!needs_surface(kind)) return FieldModel::build(mesh, kind, arrays);
   std::vector<double> flux(mesh.num_faces(), 0.0);
   if (kind == FieldModelKind::exact) {
     if (!sources.reference)
@@ -27,7 +28,7 @@ FieldModel build_field_model(const HalfedgeMesh& mesh, FieldModelKind kind, cons
     if (s->num_faces() != mesh.num_faces()) throw InputError("field model jet: the reconstruction is of another mesh");
     for (Index f = 0; f < mesh.num_faces(); ++f) flux[f] = s->face_total_curvature(f, kJetFluxQuadratureLevels);
   }
-  return FieldModel::from_face_flux(mesh, kind, std::move(flux));
+  return FieldModel::from_face_flux(mesh, kind, std::move(flux), arrays);
 }
 
 }  // namespace gg

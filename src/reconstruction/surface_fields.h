@@ -28,6 +28,8 @@ struct FieldSources {
 inline constexpr int kJetFluxQuadratureLevels = 1;
 inline constexpr int kExactFluxQuadratureLevels = 2;
 
-FieldModel build_field_model(const HalfedgeMesh& mesh, FieldModelKind kind, const FieldSources& sources = {});
+// `arrays`: what the model keeps (geometry/field_model.h, FieldArrays).
+FieldModel build_field_model(const HalfedgeMesh& mesh, FieldModelKind kind, const FieldSources& sources = {},
+                             FieldArrays arrays = FieldArrays::all);
 
 }  // namespace gg

@@ -291,7 +291,8 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   sources.reference = reference.get();
 
   const MeshExtent extent = mesh_extent(mesh);  // the scale for the guards below
-  const FieldModel field = build_field_model(mesh, kind, sources);
+  // Only what the walk reads: simulate reports none of the field's other arrays.
+  const FieldModel field = build_field_model(mesh, kind, sources, FieldArrays::values);
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
   const WalkSurface surface = WalkSurface::build(mesh, field, disk, a.gravity);
   const double diagonal = norm(extent.bbox_max - extent.bbox_min);
