@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -47,7 +50,6 @@ TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
     const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
     const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.4, 1.0}, {});
     const PackedWalkFace* rec = S.packed();
-    const std::uint64_t* ahead = S.packed_ahead();
     const Index nf = mesh.num_faces();
     std::size_t possible = 0, held = 0;
     for (Index w = 0; w < nf; ++w)
@@ -61,7 +63,7 @@ TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
           }
         possible += onward.size();
         for (int k = 0; k < 2; ++k) {
-          long long d = static_cast<long long>((ahead[w] >> (10 * (2 * e + k))) & 1023u);
+          long long d = static_cast<long long>((S.ahead(w) >> (10 * (2 * e + k))) & 1023u);
           if (d >= 512) d -= 1024;
           if (d == -512) continue;
           ASSERT_NE(t, kInvalidIndex) << "a lookahead across a boundary edge";
@@ -184,6 +186,68 @@ TEST(WalkOrder, ShuffledFaceNumberingGivesTheSameTrajectory) {
         EXPECT_EQ(wa.crossings, wb.crossings);
         EXPECT_EQ(wa.vertex_events, wb.vertex_events);
         EXPECT_EQ(wa.stop_reason, wb.stop_reason);
+      }
+    }
+  }
+}
+
+// WalkSurface::build taking the field: the records (their bytes), the lookahead and every
+// walk are those of the surface built by reference, for each model, with and without
+// gravity; a constant field is not kept (field() refuses), a varying one is (and outlives
+// the caller's object).
+TEST(WalkOrder, SurfaceTakingTheFieldWalksAsOneBuiltByReference) {
+  std::mt19937_64 rng(17);
+  for (const TriangleSoup& soup : meshes()) {
+    const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+    for (FieldModelKind kind : {FieldModelKind::face, FieldModelKind::vertex, FieldModelKind::linear}) {
+      SCOPED_TRACE(to_string(kind));
+      for (const Vec3 g : {Vec3{0, 0, 0}, Vec3{0, 0, -0.3}}) {
+        const DiskParameters disk{1.0, 0.7, 1.0};
+        const FieldModel field = FieldModel::build(mesh, kind);
+        const WalkSurface R = WalkSurface::build(mesh, field, disk, g);
+        std::optional<WalkSurface> taken;
+        {
+          FieldModel own = FieldModel::build(mesh, kind, FieldArrays::values);
+          taken.emplace(WalkSurface::build(mesh, std::move(own), disk, g));
+        }  // the caller's object is gone
+        const WalkSurface& T = *taken;
+        const Index nf = mesh.num_faces();
+        ASSERT_EQ(T.constant_field(), field.constant_in_face());
+        if (field.constant_in_face()) {
+          EXPECT_THROW(T.field(), std::logic_error);
+        } else {
+          ASSERT_NO_THROW(T.field());
+          EXPECT_EQ(T.field().face_corners(nf - 1), field.face_corners(nf - 1));
+        }
+        EXPECT_EQ(std::memcmp(R.packed(), T.packed(), sizeof(PackedWalkFace) * nf), 0);
+        for (Index w = 0; w < nf; ++w) ASSERT_EQ(R.ahead(w), T.ahead(w)) << "slot " << w;
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (int s = 0; s < 8; ++s) {
+          WalkState st;
+          st.face = Index(u(rng) * double(nf - 1));
+          const WalkFace F = R.face(st.face);
+          st.position = (F.corner[0] + F.corner[1] + F.corner[2]) / 3.0;
+          st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
+          WalkLimits lim;
+          lim.max_time = 4.0;
+          WalkOptions opt;
+          opt.boundary = BoundaryPolicy::reflect;
+          opt.sample_dt = 0.25;
+          Recorder ra, rb;
+          const WalkResult a = walk(R, st, lim, opt, &ra), b = walk(T, st, lim, opt, &rb);
+          ASSERT_EQ(ra.samples.size(), rb.samples.size());
+          for (std::size_t k = 0; k < ra.samples.size(); ++k) {
+            const WalkState &x = ra.samples[k].state, &y = rb.samples[k].state;
+            ASSERT_EQ(x.face, y.face) << "sample " << k;
+            EXPECT_EQ(x.position, y.position);
+            EXPECT_EQ(x.velocity, y.velocity);
+            EXPECT_EQ(x.psi, y.psi);
+            EXPECT_EQ(x.t, y.t);
+            EXPECT_EQ(R.energy(x), T.energy(y));
+          }
+          EXPECT_EQ(a.crossings, b.crossings);
+          EXPECT_EQ(a.stop_reason, b.stop_reason);
+        }
       }
     }
   }

@@ -11,6 +11,7 @@
 #include <new>
 #include <numbers>
 #include <span>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.h"
@@ -39,7 +40,7 @@ const char* to_string(StopReason reason) {
 
 namespace {
 
-// The lookahead (WalkSurface::packed_ahead): 10-bit signed slot offsets, -512 for none.
+// The lookahead (WalkSurface::ahead): 10-bit signed slot offsets, -512 for none.
 constexpr int kAheadBits = 10;
 constexpr std::int64_t kAheadNone = -(std::int64_t(1) << (kAheadBits - 1));
 inline std::int64_t ahead_offset(std::uint64_t ahead, int e, int k) {
@@ -128,7 +129,7 @@ void WalkSurface::fill_lookahead() {
           bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
         }
       }
-      ahead_[std::size_t(w)] = bits;
+      ahead_[std::size_t(w)] = std::bit_cast<double>(bits);
     }
   });
 }
@@ -195,10 +196,15 @@ double angle_sum_at(const WalkSurface& S, Index v) {
 
 double WalkSurface::vertex_angle_sum(Index v) const { return angle_sum_at(*this, v); }
 
+void WalkSurface::throw_no_field() {
+  throw std::logic_error(
+      "WalkSurface::field: the surface was built by taking a field constant in each face, which it does not keep");
+}
+
 std::size_t WalkSurface::memory_bytes() const {
   return packed_.capacity() * sizeof(PackedWalkFace) + acceleration_.capacity() * sizeof(Complex) +
          gravity_origin_.capacity() * sizeof(double) +
-         face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(std::uint64_t);
+         face_of_slot_.capacity() * sizeof(Index) + ahead_.capacity() * sizeof(double);
 }
 
 // The energy in the face's frame (orthonormal, to rounding): the kinetic part from the 2D
@@ -612,7 +618,7 @@ FaceExit find_exit(const WalkSurface& S, const WalkState& st, unsigned mask, dou
   const FaceView F = view(S, st.face);
   const Complex a = F.acceleration;
   const bool accelerated = a != Complex(0.0, 0.0);
-  if (S.field().constant_in_face()) {
+  if (S.constant_field()) {
     const double omega = F.omega();
     if (!accelerated) return omega == 0 ? line_exit(F, st.position, st.velocity, mask)
                                         : arc_exit(F, st.position, st.velocity, omega, mask);
@@ -690,7 +696,7 @@ WalkState advance_in_slot(const WalkSurface& S, const WalkState& st, double tau)
   WalkState out = st;
   const FaceView F = view(S, st.face);
   InFaceState e;
-  if (S.field().constant_in_face()) {
+  if (S.constant_field()) {
     e = cyclotron_motion(st.position, st.velocity, F.acceleration, F.omega(), tau);
   } else {
     OdeMotion m(F, S.field().face_corners(mesh_face(S, st.face)), S.disk().spin_momentum / S.disk().mass,
@@ -756,14 +762,14 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
   const Index t = p.twin[e];
   if (t == kInvalidIndex) return;
   const std::int64_t g = std::int64_t(t / 3);
-  const std::uint64_t ahead = S.packed_ahead()[w];
+  const std::uint64_t ahead = S.ahead(w);
   for (int k = 0; k < 2; ++k) {
     const std::int64_t d = ahead_offset(ahead, e, k);
     if (d == kAheadNone) continue;
     const char* q = reinterpret_cast<const char*>(S.packed() + (g + d));
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
-    __builtin_prefetch(S.packed_ahead() + (g + d));  // read at that face's exit
+    __builtin_prefetch(S.ahead_address(g + d));  // read at that face's exit
   }
 }
 

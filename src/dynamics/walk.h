@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -230,9 +231,25 @@ class WalkSurface {
   // vector (zero: none); each face gets its orthogonal projection.
   static WalkSurface build(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
                            const Vec3& gravity);
+  // The same, taking the field (the mesh must still outlive the surface). A field that
+  // varies in the face (linear, galerkin) is kept by the surface, field() returns it. One
+  // constant in each face (face, vertex, jet, exact) is not: the walk reads nothing of it
+  // once each face's omega is in its record, and the surface reuses its value array for
+  // its own lookahead (8 bytes per face less at the set-up's peak: docs/performance.md,
+  // "Sixth pass"); field() then throws std::logic_error. Every walk is the same, bit for
+  // bit, as on a surface built from the same field by reference.
+  static WalkSurface build(const HalfedgeMesh& mesh, FieldModel&& field, const DiskParameters& disk,
+                           const Vec3& gravity);
 
   const HalfedgeMesh& mesh() const { return *mesh_; }
-  const FieldModel& field() const { return *field_; }
+  // The field (see the second build() for when there is none).
+  const FieldModel& field() const {
+    if (field_ == nullptr) throw_no_field();
+    return *field_;
+  }
+  // Whether the field is constant in each face (field().constant_in_face(), kept when the
+  // field is not).
+  bool constant_field() const { return constant_field_; }
   const FaceFrames& frames() const { return frames_; }
   // The transport maps of the mesh (built on each call: the walk keeps its own packed
   // copy of the rotations, and the translations only the tests and studies need).
@@ -275,7 +292,10 @@ class WalkSurface {
   // signed slot offsets from that face (bits 20 e + 10 k, k = 0, 1; -512: none or out of
   // range; ~96% of the faces two crossings ahead on the wandering benchmark paths are in
   // range). Beside the records, not in them: read at each exit, prefetched with them.
-  const std::uint64_t* packed_ahead() const { return ahead_.data(); }
+  // (Stored in an array of doubles, the bits as they are: the storage a consumed field's
+  // values leave; read through ahead(w), never as numbers.)
+  std::uint64_t ahead(Index w) const { return std::bit_cast<std::uint64_t>(ahead_[w]); }
+  const void* ahead_address(std::int64_t w) const { return ahead_.data() + w; }
   // An upper bound of every edge's grazing band (walk.h, grazing_band): a velocity
   // farther than it from an edge is outside the edge's band, which is then not computed.
   double max_grazing_band() const { return max_band_; }
@@ -283,6 +303,8 @@ class WalkSurface {
  private:
   const HalfedgeMesh* mesh_ = nullptr;
   const FieldModel* field_ = nullptr;
+  std::shared_ptr<const FieldModel> owned_field_;  // a field taken by the second build(), if kept
+  bool constant_field_ = true;
   FaceFrames frames_;
   DiskParameters disk_;
   Vec3 gravity_;
@@ -292,9 +314,12 @@ class WalkSurface {
   // g . (the face's origin), F, slot order; empty without gravity (energy()).
   std::vector<double, UninitAllocator<double>> gravity_origin_;
   std::vector<Index, UninitAllocator<Index>> face_of_slot_;  // F: the mesh face of each slot
-  std::vector<std::uint64_t, UninitAllocator<std::uint64_t>> ahead_;  // F, slot order
+  std::vector<double, UninitAllocator<double>> ahead_;  // F words (their bits), slot order
   double max_band_ = 0;
 
+  static WalkSurface build_impl(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
+                                const Vec3& gravity, FieldModel* consume);
+  [[noreturn]] static void throw_no_field();
   double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known (read only with gravity)
   // Fills ahead_ from the twins (walk.cpp); the last step of build().
   void fill_lookahead();

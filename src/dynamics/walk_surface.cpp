@@ -177,6 +177,25 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
 
 WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
                                const Vec3& gravity) {
+  return build_impl(mesh, field, disk, gravity, nullptr);
+}
+
+WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, FieldModel&& field, const DiskParameters& disk,
+                               const Vec3& gravity) {
+  if (!field.constant_in_face()) {
+    auto owned = std::make_shared<const FieldModel>(std::move(field));
+    WalkSurface s = build_impl(mesh, *owned, disk, gravity, nullptr);
+    s.owned_field_ = std::move(owned);
+    return s;
+  }
+  return build_impl(mesh, field, disk, gravity, &field);
+}
+
+// consume: the caller's field (== &field), constant in each face, whose value array
+// becomes the lookahead's storage once the records hold every omega (after pass 3); the
+// surface then keeps no field.
+WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
+                                    const Vec3& gravity, FieldModel* consume) {
   if (!(disk.mass > 0) || !std::isfinite(disk.mass)) throw InputError("the mass must be positive and finite");
   if (!std::isfinite(disk.spin_momentum)) throw InputError("the spin momentum must be finite");
   if (!(disk.axial_inertia > 0) || !std::isfinite(disk.axial_inertia))
@@ -184,7 +203,8 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   if (!is_finite(gravity)) throw InputError("the gravity vector must be finite");
   WalkSurface s;
   s.mesh_ = &mesh;
-  s.field_ = &field;
+  s.field_ = consume ? nullptr : &field;
+  s.constant_field_ = field.constant_in_face();
   s.disk_ = disk;
   s.gravity_ = gravity;
   s.has_gravity_ = norm2(gravity) > 0;
@@ -195,7 +215,6 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
   s.packed_.resize(nf);  // default-initialised: every field is written below
   resize_huge(s.face_of_slot_, nf);
-  resize_huge(s.ahead_, nf);  // written by fill_lookahead
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
   if (any_gravity) {
     reserve_huge(s.acceleration_, nf);
@@ -206,7 +225,6 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
   PackedWalkFace* const packed = s.packed_.data();
   Index* const face_of_slot = s.face_of_slot_.data();
-  std::uint64_t* const ahead = s.ahead_.data();
   Complex* const acceleration = s.acceleration_.data();
   double* const gravity_origin = s.gravity_origin_.data();
   const Index* const slot = s.frames_.slots().data();
@@ -215,12 +233,13 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
   // Between passes 1 and 2 each interior halfedge carries the shared edge's vector in its
   // face's frame (FaceFrames::vector_to_2d of the edge's lower halfedge, head minus tail),
   // in the bytes that will hold its final values and two that are written later: x in
-  // half[i], y's high 32 bits in angle_half[i], its low 32 bits in ahead_ (halfedges 0,
-  // 1) or face_of_slot_ (halfedge 2); and in its twin's top bit whether it is the lower
-  // halfedge of the two in the mesh's numbering (the side that computes the transport, as
-  // FaceTransport::build does). So no frame axes are kept (48 bytes per face) and pass 2
-  // reads no positions. Pass 3 writes face_of_slot_ and clears the bits; fill_lookahead
-  // then writes ahead_.
+  // half[i], y's high 32 bits in angle_half[i], its low 32 bits in the record's omega
+  // (halfedges 0, 1) or face_of_slot_ (halfedge 2); and in its twin's top bit whether it
+  // is the lower halfedge of the two in the mesh's numbering (the side that computes the
+  // transport, as FaceTransport::build does). So no frame axes are kept (48 bytes per face)
+  // and pass 2 reads no positions. Pass 3 writes omega and face_of_slot_ and clears the
+  // bits; the lookahead array is made only then (fill_lookahead), so that it can take
+  // over a consumed field's values (8 bytes per face less at the peak).
   constexpr Index kMeshLower = Index(1) << 31;
   auto put_edge = [&](Index ws, int i, Complex d) {
     PackedWalkFace& w = packed[ws];
@@ -230,21 +249,28 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
     w.half[i] = d.real();
     w.angle_half[i] = std::uint32_t(y >> 32);
     const std::uint32_t low = std::uint32_t(y);
-    if (i == 2) face_of_slot[ws] = low;
-    else if (i == 0) ahead[ws] = (ahead[ws] & ~std::uint64_t(0xffffffffu)) | low;
-    else ahead[ws] = (ahead[ws] & std::uint64_t(0xffffffffu)) | (std::uint64_t(low) << 32);
+    if (i == 2) {
+      face_of_slot[ws] = low;
+      return;
+    }
+    std::uint64_t both;
+    std::memcpy(&both, &w.omega, sizeof both);
+    both = i == 0 ? (both & ~std::uint64_t(0xffffffffu)) | low
+                  : (both & std::uint64_t(0xffffffffu)) | (std::uint64_t(low) << 32);
+    std::memcpy(&w.omega, &both, sizeof both);
   };
   auto edge_of = [&](Index ws, int i) {
     const PackedWalkFace& w = packed[ws];
-    const std::uint32_t low =
-        i == 2 ? face_of_slot[ws] : std::uint32_t(i == 0 ? ahead[ws] : ahead[ws] >> 32);
+    std::uint64_t both;
+    std::memcpy(&both, &w.omega, sizeof both);
+    const std::uint32_t low = i == 2 ? face_of_slot[ws] : std::uint32_t(i == 0 ? both : both >> 32);
     const std::uint64_t y = (std::uint64_t(w.angle_half[i]) << 32) | low;
     double im;
     std::memcpy(&im, &y, sizeof im);
     return Complex(w.half[i], im);
   };
   // Pass 1, in the mesh's order (its arrays read in sequence, measured faster than the
-  // slots' order): the frame and the face's own geometry (corners, edges, omega, gravity),
+  // slots' order): the frame and the face's own geometry (corners, edges, gravity),
   // the twins in slot numbering, the edges for pass 2, and the largest grazing band (a
   // max: any order, the same).
   std::atomic<std::uint64_t> max_band_bits{0};  // of a non-negative double: ordered as its bits
@@ -276,12 +302,6 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
         const double band = std::max(1e-12, kEdgeDirectionNoise * diameter * inv_len[i]);
         if (band > block_band) block_band = band;  // NaN (a zero-length edge): left out
       }
-      // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin too,
-      // where it is only used as a scale.
-      w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
-      // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
-      // omega to 0 keeps 1/omega finite where it is used.
-      if (std::abs(w.omega) < 1e-290) w.omega = 0;
       if (any_gravity) {
         acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
         gravity_origin[ws] = dot(gravity, pos[t[0]]);
@@ -348,15 +368,31 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, const FieldModel& field
       }
     }
   });
-  // Pass 3, in the mesh's order: the mesh face of each slot, and the twins without the bit.
+  // Pass 3, in the mesh's order: omega, the mesh face of each slot, and the twins without
+  // the bit.
   for_blocks(nf, [&](Index begin, Index end) {
     for (Index f = begin; f < end; ++f) {
       const Index ws = slot[f];
+      PackedWalkFace& w = packed[ws];
+      // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin
+      // too, where it is only used as a scale.
+      w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
+      // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
+      // omega to 0 keeps 1/omega finite where it is used.
+      if (std::abs(w.omega) < 1e-290) w.omega = 0;
       face_of_slot[ws] = f;
-      for (Index& tw : packed[ws].twin)
+      for (Index& tw : w.twin)
         if (tw != kInvalidIndex) tw &= ~kMeshLower;
     }
   });
+  // The field is read no more: a consumed one's values (F doubles, on huge pages) hold
+  // the lookahead from here on.
+  if (consume != nullptr) {
+    s.ahead_ = consume->take_values();
+    s.ahead_.resize(nf);
+  } else {
+    resize_huge(s.ahead_, nf);
+  }
   s.fill_lookahead();
   return s;
 }

@@ -126,7 +126,10 @@ class FieldModel {
   double galerkin_residual() const { return galerkin_residual_; }
 
  private:
+  friend class WalkSurface;  // takes a constant field's values (WalkSurface::build(mesh, FieldModel&&, ...))
   [[noreturn]] static void throw_values_only(const char* what);
+  // Gives up the value array (the model is left with none: a moved-from state).
+  std::vector<double, UninitAllocator<double>> take_values() { return std::move(values_); }
   // FieldArrays::values: frees the arrays the walk does not read (after the totals).
   void keep_values_only();
   FieldModelKind kind_ = FieldModelKind::face;

@@ -291,10 +291,11 @@ SimulateReport simulate(const HalfedgeMesh& mesh, const SimulateRequest& a) {
   sources.reference = reference.get();
 
   const MeshExtent extent = mesh_extent(mesh);  // the scale for the guards below
-  // Only what the walk reads: simulate reports none of the field's other arrays.
-  const FieldModel field = build_field_model(mesh, kind, sources, FieldArrays::values);
+  // Only what the walk reads (simulate reports none of the field's other arrays), given
+  // to the surface, which reuses a constant field's values for its own lookahead.
   const DiskParameters disk{a.mass, a.spin_momentum, a.axial_inertia};
-  const WalkSurface surface = WalkSurface::build(mesh, field, disk, a.gravity);
+  const WalkSurface surface =
+      WalkSurface::build(mesh, build_field_model(mesh, kind, sources, FieldArrays::values), disk, a.gravity);
   const double diagonal = norm(extent.bbox_max - extent.bbox_min);
   const MeshPoint near = closest_point_on_mesh(surface.frames(), a.position);
   // The rule (docs/model.md section 6, "Start"): refuse a start whose distance to its closest point on
