@@ -756,20 +756,35 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // on its way, prefetched with the neighbours). Without them the walk out of cache waits
 // on one dependent miss per crossing: a face's record names its neighbours, so the next
 // but one can be asked for only once the next has arrived (docs/performance.md, "Out of
-// cache").
+// cache"). With each, the records on either side of it in the locality order: a guess at
+// the faces three crossings on that needs no stored data (a face's neighbours in the
+// Morton order are near it on the surface). The guess took the wander on 1.31M faces from
+// 11.1 to 12.4 M/s at L = 0 and the random starts from 11.9 to 13.1 (bench_walk, five runs
+// in turn), the cached walks unchanged within noise; two on either side gained no more and
+// cost the cached big-mesh walks 1.5-4% ("Sixth pass").
 [[gnu::always_inline]] inline void prefetch_onward(const WalkSurface& S, Index w, int e) {
   const PackedWalkFace& p = S.packed()[w];
   const Index t = p.twin[e];
   if (t == kInvalidIndex) return;
   const std::int64_t g = std::int64_t(t / 3);
+  const std::int64_t n = std::int64_t(S.num_slots());
   const std::uint64_t ahead = S.ahead(w);
   for (int k = 0; k < 2; ++k) {
     const std::int64_t d = ahead_offset(ahead, e, k);
     if (d == kAheadNone) continue;
-    const char* q = reinterpret_cast<const char*>(S.packed() + (g + d));
+    const std::int64_t u = g + d;
+    const char* q = reinterpret_cast<const char*>(S.packed() + u);
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
-    __builtin_prefetch(S.ahead_address(g + d));  // read at that face's exit
+    __builtin_prefetch(S.ahead_address(u));  // read at that face's exit
+    if (u > 0) {
+      __builtin_prefetch(q - 128);
+      __builtin_prefetch(q - 64);
+    }
+    if (u + 1 < n) {
+      __builtin_prefetch(q + 128);
+      __builtin_prefetch(q + 192);
+    }
   }
 }
 

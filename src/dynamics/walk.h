@@ -286,6 +286,7 @@ class WalkSurface {
 
   // Internal (walk.cpp): the packed records, in slot order.
   const PackedWalkFace* packed() const { return packed_.data(); }
+  Index num_slots() const { return Index(packed_.size()); }
   const Complex* packed_acceleration() const { return acceleration_.data(); }
   // Where the path may go two faces on, for the prefetch only (walk.cpp), one word per
   // slot: for each edge e the two other neighbours of the face across it, as 10-bit
