@@ -112,8 +112,8 @@ inline double packed_corner_angle(const FaceView& F, int i) {
 // In TBB blocks as build()'s passes are: each record writes only its own `ahead` and
 // reads the twins, all written before (the same bits for any thread count).
 void WalkSurface::fill_lookahead() {
-  PackedWalkFace* rec = packed_.data();
-  const std::int64_t nf = std::int64_t(packed_.size());
+  PackedWalkFace* rec = packed_.data() + 1;
+  const std::int64_t nf = std::int64_t(num_slots());
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nf, 8192), [&](const tbb::blocked_range<std::int64_t>& r) {
     for (std::int64_t w = r.begin(); w < r.end(); ++w) {
       std::uint64_t bits = 0;
@@ -163,7 +163,7 @@ inline WalkCrossing slot_crossing(const PackedWalkFace* rec, Index h) {
 }  // namespace
 
 WalkCrossing WalkSurface::crossing(Index h) const {
-  WalkCrossing c = slot_crossing(packed_.data(), 3 * slot_of_face(h / 3) + h % 3);
+  WalkCrossing c = slot_crossing(packed(), 3 * slot_of_face(h / 3) + h % 3);
   if (c.twin != kInvalidIndex) c.twin = 3 * face_of_slot_[c.twin / 3] + c.twin % 3;
   return c;
 }
@@ -760,14 +760,15 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // the faces three crossings on that needs no stored data (a face's neighbours in the
 // Morton order are near it on the surface). The guess took the wander on 1.31M faces from
 // 11.1 to 12.4 M/s at L = 0 and the random starts from 11.9 to 13.1 (bench_walk, five runs
-// in turn), the cached walks unchanged within noise; two on either side gained no more and
-// cost the cached big-mesh walks 1.5-4% ("Sixth pass").
+// in turn); the cached closed orbits on the 1.31M sphere, which prefetch too, moved by
+// 0.96-1.02 (within this machine's noise); two on either side gained no more and cost them
+// 1.5-4% (docs/performance.md, "Sixth pass"). The pads around the records make the
+// neighbours of the first and last slots safe to name without a test.
 [[gnu::always_inline]] inline void prefetch_onward(const WalkSurface& S, Index w, int e) {
   const PackedWalkFace& p = S.packed()[w];
   const Index t = p.twin[e];
   if (t == kInvalidIndex) return;
   const std::int64_t g = std::int64_t(t / 3);
-  const std::int64_t n = std::int64_t(S.num_slots());
   const std::uint64_t ahead = S.ahead(w);
   for (int k = 0; k < 2; ++k) {
     const std::int64_t d = ahead_offset(ahead, e, k);
@@ -777,14 +778,10 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
     __builtin_prefetch(q);
     __builtin_prefetch(q + 64);
     __builtin_prefetch(S.ahead_address(u));  // read at that face's exit
-    if (u > 0) {
-      __builtin_prefetch(q - 128);
-      __builtin_prefetch(q - 64);
-    }
-    if (u + 1 < n) {
-      __builtin_prefetch(q + 128);
-      __builtin_prefetch(q + 192);
-    }
+    __builtin_prefetch(q - 128);  // slot u - 1, or the zeroed record before slot 0
+    __builtin_prefetch(q - 64);
+    __builtin_prefetch(q + 128);  // slot u + 1, or the one after the last
+    __builtin_prefetch(q + 192);
   }
 }
 

@@ -285,8 +285,10 @@ class WalkSurface {
   std::size_t memory_bytes() const;
 
   // Internal (walk.cpp): the packed records, in slot order.
-  const PackedWalkFace* packed() const { return packed_.data(); }
-  Index num_slots() const { return Index(packed_.size()); }
+  // (The array holds one zeroed record before the first slot and one after the last, so
+  // that the walk may prefetch a slot's neighbours in the order without bounds checks.)
+  const PackedWalkFace* packed() const { return packed_.data() + !packed_.empty(); }
+  Index num_slots() const { return packed_.empty() ? 0 : Index(packed_.size() - 2); }
   const Complex* packed_acceleration() const { return acceleration_.data(); }
   // Where the path may go two faces on, for the prefetch only (walk.cpp), one word per
   // slot: for each edge e the two other neighbours of the face across it, as 10-bit
@@ -310,7 +312,8 @@ class WalkSurface {
   DiskParameters disk_;
   Vec3 gravity_;
   bool has_gravity_ = false;
-  std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;  // F records, 128-byte aligned, slot order
+  // F records, 128-byte aligned, slot order, between two zeroed ones (packed()).
+  std::vector<PackedWalkFace, UninitAllocator<PackedWalkFace>> packed_;
   std::vector<Complex> acceleration_;       // F, slot order; empty without gravity
   // g . (the face's origin), F, slot order; empty without gravity (energy()).
   std::vector<double, UninitAllocator<double>> gravity_origin_;

@@ -211,9 +211,11 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   const Index nf = mesh.num_faces();
   // Slot halfedges 3w + j, and one bit above them while building (pass 1).
   if (nf > (Index(1) << 31) / 3) throw InputError("the walk numbers at most 715,827,882 faces");
-  s.packed_.reserve(nf);
+  s.packed_.reserve(std::size_t(nf) + 2);
   advise_huge_pages(s.packed_.data(), s.packed_.capacity() * sizeof(PackedWalkFace));
-  s.packed_.resize(nf);  // default-initialised: every field is written below
+  s.packed_.resize(std::size_t(nf) + 2);  // default-initialised: every field is written below
+  std::memset(static_cast<void*>(&s.packed_.front()), 0, sizeof(PackedWalkFace));  // the two pads
+  std::memset(static_cast<void*>(&s.packed_.back()), 0, sizeof(PackedWalkFace));
   resize_huge(s.face_of_slot_, nf);
   const bool any_gravity = gravity.x != 0 || gravity.y != 0 || gravity.z != 0;
   if (any_gravity) {
@@ -223,7 +225,7 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   }
   s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh));
   release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
-  PackedWalkFace* const packed = s.packed_.data();
+  PackedWalkFace* const packed = s.packed_.data() + 1;
   Index* const face_of_slot = s.face_of_slot_.data();
   Complex* const acceleration = s.acceleration_.data();
   double* const gravity_origin = s.gravity_origin_.data();
