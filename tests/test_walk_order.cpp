@@ -131,6 +131,43 @@ struct Recorder final : WalkSampleSink {
   void on_sample(const WalkSample& s) override { samples.push_back(s); }
 };
 
+// A start at the centroid of a random face of S, in a random direction.
+WalkState random_centroid_start(const WalkSurface& S, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  WalkState st;
+  st.face = Index(u(rng) * double(S.mesh().num_faces() - 1));
+  const WalkFace F = S.face(st.face);
+  st.position = (F.corner[0] + F.corner[1] + F.corner[2]) / 3.0;
+  st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
+  return st;
+}
+
+// A walk reflected at the boundary until max_time, sampled every 0.25.
+WalkResult recorded_walk(const WalkSurface& S, const WalkState& start, double max_time, Recorder& r) {
+  WalkLimits lim;
+  lim.max_time = max_time;
+  WalkOptions opt;
+  opt.boundary = BoundaryPolicy::reflect;
+  opt.sample_dt = 0.25;
+  return walk(S, start, lim, opt, &r);
+}
+
+// The samples of two walks agree bit for bit, a face f of A's being face_in_b(f) of B's.
+template <class FaceMap>
+void expect_same_samples(const WalkSurface& A, const Recorder& ra, const WalkSurface& B, const Recorder& rb,
+                         FaceMap&& face_in_b) {
+  ASSERT_EQ(ra.samples.size(), rb.samples.size());
+  for (std::size_t k = 0; k < ra.samples.size(); ++k) {
+    const WalkState &x = ra.samples[k].state, &y = rb.samples[k].state;
+    ASSERT_EQ(face_in_b(x.face), y.face) << "sample " << k;
+    EXPECT_EQ(x.position, y.position);
+    EXPECT_EQ(x.velocity, y.velocity);
+    EXPECT_EQ(x.psi, y.psi);
+    EXPECT_EQ(x.t, y.t);
+    EXPECT_EQ(A.energy(x), B.energy(y));
+  }
+}
+
 TEST(WalkOrder, ShuffledFaceNumberingGivesTheSameTrajectory) {
   std::mt19937_64 rng(16);
   for (const TriangleSoup& soup : meshes()) {
@@ -153,36 +190,18 @@ TEST(WalkOrder, ShuffledFaceNumberingGivesTheSameTrajectory) {
       const FieldModel fb = FieldModel::from_face_flux(b, FieldModelKind::face, flux_b);
       const WalkSurface Sa = WalkSurface::build(a, fa, {1.0, L, 1.0}, {0, 0, L > 0 ? -0.3 : 0.0});
       const WalkSurface Sb = WalkSurface::build(b, fb, {1.0, L, 1.0}, {0, 0, L > 0 ? -0.3 : 0.0});
-      std::uniform_real_distribution<double> u(0.0, 1.0);
       for (int s = 0; s < 20; ++s) {
-        WalkState st;
-        st.face = Index(u(rng) * double(a.num_faces() - 1));
-        const WalkFace F = Sa.face(st.face);
-        st.position = (F.corner[0] + F.corner[1] + F.corner[2]) / 3.0;
-        st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
+        const WalkState st = random_centroid_start(Sa, rng);
         WalkState stb = st;
         stb.face = new_of_old[st.face];
-        WalkLimits lim;
-        lim.max_time = 8.0;
-        WalkOptions opt;
-        opt.boundary = BoundaryPolicy::reflect;
-        opt.sample_dt = 0.25;
         Recorder ra, rb;
-        const WalkResult wa = walk(Sa, st, lim, opt, &ra), wb = walk(Sb, stb, lim, opt, &rb);
+        const WalkResult wa = recorded_walk(Sa, st, 8.0, ra), wb = recorded_walk(Sb, stb, 8.0, rb);
         ASSERT_EQ(ra.samples.size(), rb.samples.size());
         // A vertex pass sums the vertex's corner angles in the mesh's face order (for the
         // same bits as before the reordering): across two numberings that is rounding.
         if (wa.vertex_events > 0) continue;
         EXPECT_GT(wa.crossings, 0u);
-        for (std::size_t k = 0; k < ra.samples.size(); ++k) {
-          const WalkState &x = ra.samples[k].state, &y = rb.samples[k].state;
-          ASSERT_EQ(new_of_old[x.face], y.face) << "sample " << k;
-          EXPECT_EQ(x.position, y.position);
-          EXPECT_EQ(x.velocity, y.velocity);
-          EXPECT_EQ(x.psi, y.psi);
-          EXPECT_EQ(x.t, y.t);
-          EXPECT_EQ(Sa.energy(x), Sb.energy(y));
-        }
+        expect_same_samples(Sa, ra, Sb, rb, [&](Index f) { return new_of_old[f]; });
         EXPECT_EQ(wa.crossings, wb.crossings);
         EXPECT_EQ(wa.vertex_events, wb.vertex_events);
         EXPECT_EQ(wa.stop_reason, wb.stop_reason);
@@ -221,30 +240,11 @@ TEST(WalkOrder, SurfaceTakingTheFieldWalksAsOneBuiltByReference) {
         }
         EXPECT_EQ(std::memcmp(R.packed(), T.packed(), sizeof(PackedWalkFace) * nf), 0);
         for (Index w = 0; w < nf; ++w) ASSERT_EQ(R.ahead(w), T.ahead(w)) << "slot " << w;
-        std::uniform_real_distribution<double> u(0.0, 1.0);
         for (int s = 0; s < 8; ++s) {
-          WalkState st;
-          st.face = Index(u(rng) * double(nf - 1));
-          const WalkFace F = R.face(st.face);
-          st.position = (F.corner[0] + F.corner[1] + F.corner[2]) / 3.0;
-          st.velocity = std::polar(1.0, 2 * std::numbers::pi * u(rng));
-          WalkLimits lim;
-          lim.max_time = 4.0;
-          WalkOptions opt;
-          opt.boundary = BoundaryPolicy::reflect;
-          opt.sample_dt = 0.25;
+          const WalkState st = random_centroid_start(R, rng);
           Recorder ra, rb;
-          const WalkResult a = walk(R, st, lim, opt, &ra), b = walk(T, st, lim, opt, &rb);
-          ASSERT_EQ(ra.samples.size(), rb.samples.size());
-          for (std::size_t k = 0; k < ra.samples.size(); ++k) {
-            const WalkState &x = ra.samples[k].state, &y = rb.samples[k].state;
-            ASSERT_EQ(x.face, y.face) << "sample " << k;
-            EXPECT_EQ(x.position, y.position);
-            EXPECT_EQ(x.velocity, y.velocity);
-            EXPECT_EQ(x.psi, y.psi);
-            EXPECT_EQ(x.t, y.t);
-            EXPECT_EQ(R.energy(x), T.energy(y));
-          }
+          const WalkResult a = recorded_walk(R, st, 4.0, ra), b = recorded_walk(T, st, 4.0, rb);
+          expect_same_samples(R, ra, T, rb, [](Index f) { return f; });
           EXPECT_EQ(a.crossings, b.crossings);
           EXPECT_EQ(a.stop_reason, b.stop_reason);
         }
