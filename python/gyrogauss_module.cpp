@@ -600,8 +600,11 @@ py::dict simulate_many(const Mesh& m, py::handle positions, py::handle velocitie
   {
     py::gil_scoped_release release;
     const HalfedgeMesh& mesh = m.mesh();
-    const FieldModel fm = build_field_model(mesh, kind, sources);
-    const WalkSurface surface = WalkSurface::build(mesh, fm, DiskParameters{mass, spin_momentum, axial_inertia}, q.gravity);
+    // Only what the walks read, given to the surface (as gyrogauss simulate does: the same
+    // results, a constant field's values reused for the surface's own array).
+    const WalkSurface surface =
+        WalkSurface::build(mesh, build_field_model(mesh, kind, sources, FieldArrays::values),
+                           DiskParameters{mass, spin_momentum, axial_inertia}, q.gravity);
     // The limits of gyrogauss simulate, with the fastest start's speed.
     double speed2 = 0;
     for (const Vec3& v : Vv) speed2 = std::max(speed2, norm2(v));
