@@ -189,10 +189,13 @@ FieldModel FieldModel::build(const HalfedgeMesh& mesh, FieldModelKind kind, Fiel
   fm.kind_ = kind;
   if (kind == FieldModelKind::vertex) {  // all curvature at the vertices
     fm.values_.assign(nf, 0.0);
-    fm.face_flux_.assign(nf, 0.0);
-    fm.vertex_measure_.assign(nv, 0.0);
-    fm.vertex_values_.assign(nv, 0.0);
-    if (arrays == FieldArrays::values) fm.keep_values_only();
+    if (arrays == FieldArrays::values) {
+      fm.arrays_ = FieldArrays::values;  // the zero arrays are not made
+    } else {
+      fm.face_flux_.assign(nf, 0.0);
+      fm.vertex_measure_.assign(nv, 0.0);
+      fm.vertex_values_.assign(nv, 0.0);
+    }
     return fm;
   }
 
