@@ -785,6 +785,36 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
   }
 }
 
+#ifdef GG_WALK_ORACLE
+}  // namespace
+// Only in tools/bench/bench_walk_oracle (docs/performance.md, "Seventh pass"), never in the
+// library: the walk told its own future, to measure what knowing the faces ahead is worth.
+// sequence[k] is the slot of the face entered by crossing k + 1 of the same walk, recorded
+// before; the record (two lines) and lookahead word of the face `depth` crossings on are
+// prefetched at each face's entry (before its exit search) or at its exit; `others` keeps
+// or drops the walk's own prefetches.
+namespace walk_oracle {
+const Index* sequence = nullptr;
+std::uint64_t size = 0;
+int depth = 2;
+bool at_entry = false;
+bool others = true;
+}  // namespace walk_oracle
+namespace {
+[[gnu::always_inline]] inline void oracle_prefetch(const WalkSurface& S, std::uint64_t crossings) {
+  const std::uint64_t k = crossings + std::uint64_t(walk_oracle::depth) - 1;
+  if (k >= walk_oracle::size) return;
+  const Index u = walk_oracle::sequence[k];
+  const char* q = reinterpret_cast<const char*>(S.packed() + u);
+  __builtin_prefetch(q);
+  __builtin_prefetch(q + 64);
+  __builtin_prefetch(S.ahead_address(u));
+}
+inline bool own_prefetches() { return walk_oracle::others || !walk_oracle::sequence; }
+#else
+constexpr bool own_prefetches() { return true; }
+#endif
+
 // What leaving the face through an edge (or its end vertex) did.
 enum class FaceChange { crossed_edge, passed_vertex, reflected, stopped };
 
@@ -900,7 +930,10 @@ class WalkRun {
 
   // Returns false when the walk ended (a limit, trapped, stalled).
   [[gnu::always_inline]] bool exit(bool prefetch) {
-    if (prefetch) prefetch_neighbours(S_, st_.face, sink_ != nullptr);
+#ifdef GG_WALK_ORACLE
+    if (prefetch && walk_oracle::sequence && walk_oracle::at_entry) oracle_prefetch(S_, res_.crossings);
+#endif
+    if (prefetch && own_prefetches()) prefetch_neighbours(S_, st_.face, sink_ != nullptr);
     const double remaining = limits_.max_time - st_.t;
     const FaceExit x = find_exit(S_, st_, mask_, remaining);
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
@@ -921,7 +954,10 @@ class WalkRun {
     zero_time_run_ = x.t > 0 ? 0 : zero_time_run_ + 1;
     if (zero_time_run_ > limits_.max_zero_time_crossings) return finish(StopReason::stalled);
     exit_edge_ = x.edge;
-    if (prefetch) prefetch_onward(S_, st_.face, x.edge);
+#ifdef GG_WALK_ORACLE
+    if (prefetch && walk_oracle::sequence && !walk_oracle::at_entry) oracle_prefetch(S_, res_.crossings);
+#endif
+    if (prefetch && own_prefetches()) prefetch_onward(S_, st_.face, x.edge);
     return true;
   }
 

@@ -18,3 +18,10 @@ endif()
 # tools/bench/import_vs_assimp.sh times beside `gyrogauss info`, as a whole process.
 add_executable(assimp_read ${CMAKE_CURRENT_SOURCE_DIR}/assimp_read.cpp)
 target_link_libraries(assimp_read PRIVATE assimp::assimp)
+# bench_walk_oracle times the walk with its oracle hook (GG_WALK_ORACLE in
+# dynamics/walk.cpp): that file is compiled a second time, into this executable only, so
+# the library's walk has no hook; its definitions take the place of the archive's.
+if(TARGET bench_walk_oracle)
+  target_sources(bench_walk_oracle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/dynamics/walk.cpp)
+  target_compile_definitions(bench_walk_oracle PRIVATE GG_WALK_ORACLE)
+endif()
