@@ -791,14 +791,14 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
 // library: the walk told its own future, to measure what knowing the faces ahead is worth.
 // sequence[k] is the slot of the face entered by crossing k + 1 of the same walk, recorded
 // before; the record (two lines) and lookahead word of the face `depth` crossings on are
-// prefetched at each face's entry (before its exit search) or at its exit; `others` keeps
-// or drops the walk's own prefetches.
+// prefetched at each face's entry (before its exit search) or at its exit; `own` keeps or
+// drops the walk's own prefetches.
 namespace walk_oracle {
 const Index* sequence = nullptr;
 std::uint64_t size = 0;
 int depth = 2;
 bool at_entry = false;
-bool others = true;
+bool own = true;
 }  // namespace walk_oracle
 namespace {
 [[gnu::always_inline]] inline void oracle_prefetch(const WalkSurface& S, std::uint64_t crossings) {
@@ -810,7 +810,7 @@ namespace {
   __builtin_prefetch(q + 64);
   __builtin_prefetch(S.ahead_address(u));
 }
-inline bool own_prefetches() { return walk_oracle::others || !walk_oracle::sequence; }
+inline bool own_prefetches() { return walk_oracle::own || !walk_oracle::sequence; }
 #else
 constexpr bool own_prefetches() { return true; }
 #endif

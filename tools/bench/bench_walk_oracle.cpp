@@ -14,7 +14,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "dynamics/locate.h"
@@ -28,7 +30,7 @@ extern const Index* sequence;
 extern std::uint64_t size;
 extern int depth;
 extern bool at_entry;
-extern bool others;
+extern bool own;
 }  // namespace gg::walk_oracle
 
 namespace {
@@ -58,8 +60,8 @@ class FaceRecorder : public WalkSampleSink {
 };
 
 Wander& wander(int level, int L10) {
-  static std::unique_ptr<Wander> w[9][2];
-  auto& p = w[level][L10 ? 1 : 0];
+  static std::map<std::pair<int, int>, std::unique_ptr<Wander>> w;
+  auto& p = w[{level, L10}];
   if (!p) {
     p = std::make_unique<Wander>();
     GenerateOptions o;
@@ -106,7 +108,7 @@ void BM_Oracle(benchmark::State& state) {
   walk_oracle::size = w.faces.size();
   walk_oracle::depth = int(state.range(1));
   walk_oracle::at_entry = state.range(2) != 0;
-  walk_oracle::others = state.range(3) != 0;
+  walk_oracle::own = state.range(3) != 0;
   time_wander(state, w);
   walk_oracle::sequence = nullptr;
 }
