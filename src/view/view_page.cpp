@@ -251,8 +251,12 @@ function render() {
 }
 let last = performance.now();
 function tick(now) {
+  // A frame's timestamp is when the frame began, which can precede the performance.now()
+  // that set `last` (at load, or at a press of play): the clock never steps back (it once
+  // showed t = -0.039 on the first frame).
+  const dt = Math.max(0, now - last);
   if (playing && t1 > t0) {
-    simT += (now - last) / 1000 / period * (t1 - t0);
+    simT += dt / 1000 / period * (t1 - t0);
     if (simT > t1) simT = t0 + (simT - t1) % (t1 - t0);
     render();
   }

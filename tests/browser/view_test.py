@@ -247,6 +247,26 @@ def main():
           and not console_errors(p.stderr),
           f"torus playing: the clock advanced to t = {m.group(1) if m else '?'} without errors")
 
+    # Frame timestamps behind the clock the page read at load (a frame's timestamp is when
+    # it began, which can precede the page's own performance.now()): the clock must not step
+    # back. The same page with every frame's timestamp put 1 s early; it showed
+    # t = -0.039 once when the first frame came early by chance, and t < 0 every time here
+    # before the page clamped the step.
+    with open(os.path.join(a.out, "torus.html")) as f:
+        page = f.read()
+    early = "<script>{const raf = window.requestAnimationFrame.bind(window); " \
+            "window.requestAnimationFrame = cb => raf(ts => cb(ts - 1000));}</script>"
+    check("<head>" in page, "torus page: has a <head> to put the early-frame script in")
+    behind = os.path.join(a.out, "torus_early_frames.html")
+    with open(behind, "w") as f:
+        f.write(page.replace("<head>", "<head>" + early, 1))
+    with tempfile.TemporaryDirectory() as profile:
+        p = subprocess.run(browser_args(exe, profile) + ["--virtual-time-budget=3000", "--dump-dom", "file://" +
+                           os.path.abspath(behind)], capture_output=True, text=True, timeout=120)
+    m = re.search(r'<span id="time">t = ([0-9.e+-]+) of', p.stdout)
+    check(m is not None and float(m.group(1)) > 0 and not console_errors(p.stderr),
+          f"torus playing, frames timed 1 s early: the clock advanced to t = {m.group(1) if m else '?'}")
+
     # The real screenshot path (what tools/make-pictures.sh uses) on the sphere page.
     shot = os.path.join(a.out, "sphere.png")
     with tempfile.TemporaryDirectory() as profile:
