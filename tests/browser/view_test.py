@@ -237,15 +237,18 @@ def main():
 
     # Playing (no t=): the animation loop runs; after 3 s of the browser's virtual time the
     # page's clock has moved on from the start, with no error on the way.
-    with tempfile.TemporaryDirectory() as profile:
-        p = subprocess.run(browser_args(exe, profile) + ["--virtual-time-budget=3000", "--dump-dom", "file://" +
-                           os.path.abspath(os.path.join(a.out, "torus.html"))], capture_output=True, text=True,
-                           timeout=120)
-    m = re.search(r'<span id="time">t = ([0-9.e+-]+) of', p.stdout)
-    title = re.search(r"<title>(.*?)</title>", p.stdout, re.S)
-    check(m is not None and float(m.group(1)) > 0 and title and title.group(1) == "gyrogauss view: ready"
-          and not console_errors(p.stderr),
-          f"torus playing: the clock advanced to t = {m.group(1) if m else '?'} without errors")
+    def play(html):
+        """The page after 3 s of virtual time: (its clock as text or None, its title, console errors)."""
+        with tempfile.TemporaryDirectory() as profile:
+            p = subprocess.run(browser_args(exe, profile) + ["--virtual-time-budget=3000", "--dump-dom", "file://" +
+                               os.path.abspath(html)], capture_output=True, text=True, timeout=120)
+        m = re.search(r'<span id="time">t = ([0-9.e+-]+) of', p.stdout)
+        title = re.search(r"<title>(.*?)</title>", p.stdout, re.S)
+        return (m.group(1) if m else None), (title.group(1) if title else None), console_errors(p.stderr)
+
+    t, title, errors = play(os.path.join(a.out, "torus.html"))
+    check(t is not None and float(t) > 0 and title == "gyrogauss view: ready" and not errors,
+          f"torus playing: the clock advanced to t = {t or '?'} without errors")
 
     # Frame timestamps behind the clock the page read at load (a frame's timestamp is when
     # it began, which can precede the page's own performance.now()): the clock must not step
@@ -260,12 +263,9 @@ def main():
     behind = os.path.join(a.out, "torus_early_frames.html")
     with open(behind, "w") as f:
         f.write(page.replace("<head>", "<head>" + early, 1))
-    with tempfile.TemporaryDirectory() as profile:
-        p = subprocess.run(browser_args(exe, profile) + ["--virtual-time-budget=3000", "--dump-dom", "file://" +
-                           os.path.abspath(behind)], capture_output=True, text=True, timeout=120)
-    m = re.search(r'<span id="time">t = ([0-9.e+-]+) of', p.stdout)
-    check(m is not None and float(m.group(1)) > 0 and not console_errors(p.stderr),
-          f"torus playing, frames timed 1 s early: the clock advanced to t = {m.group(1) if m else '?'}")
+    t, title, errors = play(behind)
+    check(t is not None and float(t) > 0 and not errors,
+          f"torus playing, frames timed 1 s early: the clock advanced to t = {t or '?'}")
 
     # The real screenshot path (what tools/make-pictures.sh uses) on the sphere page.
     shot = os.path.join(a.out, "sphere.png")
