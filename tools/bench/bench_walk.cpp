@@ -29,6 +29,7 @@
 #include "geometry/field_model.h"
 #include "mesh/halfedge_mesh.h"
 #include "surfaces/surface.h"
+#include "wander_case.h"
 
 namespace {
 
@@ -113,9 +114,7 @@ Ellipsoid& ellipsoid(int level) {
   static std::unique_ptr<Ellipsoid> e[9];
   if (!e[level]) {
     e[level] = std::make_unique<Ellipsoid>();
-    GenerateOptions o;
-    o.resolution = level;
-    e[level]->mesh = HalfedgeMesh::build(generate_mesh(*parse_surface("ellipsoid:a=1,b=1.5,c=2"), o));
+    e[level]->mesh = bench::wander_mesh(level);
     e[level]->field = FieldModel::build(e[level]->mesh, FieldModelKind::face);
   }
   return *e[level];
@@ -124,9 +123,9 @@ Ellipsoid& ellipsoid(int level) {
 void wander(benchmark::State& state, int level, double L) {
   Ellipsoid& e = ellipsoid(level);
   const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, L, 1.0}, {});
-  const WalkState start = start_state(S, Vec3{0.6, 0.7, 1.1}, Vec3{0.3, 0.9, -0.2});
+  const WalkState start = start_state(S, bench::kWanderStart, bench::kWanderVelocity);
   WalkLimits lim;
-  lim.max_crossings = 2000000;
+  lim.max_crossings = bench::kWanderCrossings;
   std::uint64_t total = 0, vertices = 0;
   for (auto _ : state) {
     const WalkResult r = walk(S, start, lim, WalkOptions{});

@@ -1,7 +1,6 @@
 // What knowing the faces ahead is worth to one path out of cache (docs/performance.md,
-// "Seventh pass"). The wander of bench_walk (ellipsoid a=1, b=1.5, c=2, start (0.6, 0.7,
-// 1.1), velocity (0.3, 0.9, -0.2), 2e6 crossings) on the level-8 mesh (1.31M faces), walked
-// once with a listener that records the slot of every face it enters; then walked again,
+// "Seventh pass"). The wander of bench_walk (wander_case.h) on the level-8 mesh (1.31M
+// faces), walked once with a listener that records the slot of every face it enters; then walked again,
 // timed, by a walk built with GG_WALK_ORACLE (dynamics/walk.cpp compiled into this
 // executable only), which prefetches the face `depth` crossings on from that record:
 //   depth 2: the face after the next one, the one the walk's lookahead names among two;
@@ -24,6 +23,7 @@
 #include "geometry/field_model.h"
 #include "mesh/halfedge_mesh.h"
 #include "surfaces/surface.h"
+#include "wander_case.h"
 
 namespace gg::walk_oracle {
 extern const Index* sequence;
@@ -37,7 +37,7 @@ namespace {
 
 using namespace gg;
 
-constexpr std::uint64_t kCrossings = 2000000;
+using bench::kWanderCrossings;
 
 struct Wander {
   HalfedgeMesh mesh;
@@ -64,16 +64,14 @@ Wander& wander(int level, int L10) {
   auto& p = w[{level, L10}];
   if (!p) {
     p = std::make_unique<Wander>();
-    GenerateOptions o;
-    o.resolution = level;
-    p->mesh = HalfedgeMesh::build(generate_mesh(*parse_surface("ellipsoid:a=1,b=1.5,c=2"), o));
+    p->mesh = bench::wander_mesh(level);
     p->field = FieldModel::build(p->mesh, FieldModelKind::face);
     p->surface = std::make_unique<WalkSurface>(WalkSurface::build(p->mesh, p->field, {1.0, L10 / 10.0, 1.0}, {}));
-    p->start = start_state(*p->surface, Vec3{0.6, 0.7, 1.1}, Vec3{0.3, 0.9, -0.2});
+    p->start = start_state(*p->surface, bench::kWanderStart, bench::kWanderVelocity);
     WalkLimits lim;
-    lim.max_crossings = kCrossings;
+    lim.max_crossings = kWanderCrossings;
     FaceRecorder rec(p->faces);
-    p->faces.reserve(kCrossings);
+    p->faces.reserve(kWanderCrossings);
     p->recorded = walk(*p->surface, p->start, lim, WalkOptions{}, &rec);
   }
   return *p;
@@ -81,7 +79,7 @@ Wander& wander(int level, int L10) {
 
 void time_wander(benchmark::State& state, Wander& w) {
   WalkLimits lim;
-  lim.max_crossings = kCrossings;
+  lim.max_crossings = kWanderCrossings;
   std::uint64_t total = 0;
   for (auto _ : state) {
     const WalkResult r = walk(*w.surface, w.start, lim, WalkOptions{});
