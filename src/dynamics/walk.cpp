@@ -40,9 +40,7 @@ const char* to_string(StopReason reason) {
 
 namespace {
 
-// The lookahead (WalkSurface::ahead): 10-bit signed slot offsets, -512 for none.
-constexpr int kAheadBits = 10;
-constexpr std::int64_t kAheadNone = -(std::int64_t(1) << (kAheadBits - 1));
+// The lookahead (WalkSurface::ahead, lookahead_word in walk.h): 10-bit signed slot offsets.
 inline std::int64_t ahead_offset(std::uint64_t ahead, int e, int k) {
   const std::int64_t d = std::int64_t((ahead >> (kAheadBits * (2 * e + k))) & ((1u << kAheadBits) - 1));
   return d >= -kAheadNone ? d + 2 * kAheadNone : d;  // sign extension
@@ -108,31 +106,6 @@ inline double packed_corner_angle(const FaceView& F, int i) {
 }
 
 }  // namespace
-
-// In TBB blocks as build()'s passes are: each record writes only its own `ahead` and
-// reads the twins, all written before (the same bits for any thread count).
-void WalkSurface::fill_lookahead() {
-  PackedWalkFace* rec = packed_.data() + 1;
-  const std::int64_t nf = std::int64_t(num_slots());
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, nf, 8192), [&](const tbb::blocked_range<std::int64_t>& r) {
-    for (std::int64_t w = r.begin(); w < r.end(); ++w) {
-      std::uint64_t bits = 0;
-      for (int e = 0; e < 3; ++e) {
-        const Index t = rec[w].twin[e];
-        for (int k = 0; k < 2; ++k) {
-          std::int64_t d = kAheadNone;
-          if (t != kInvalidIndex) {
-            const Index u = rec[t / 3].twin[(t % 3 + 1 + Index(k)) % 3];
-            if (u != kInvalidIndex) d = std::int64_t(u / 3) - std::int64_t(t / 3);
-            if (d <= kAheadNone || d >= -kAheadNone) d = kAheadNone;
-          }
-          bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
-        }
-      }
-      ahead_[std::size_t(w)] = std::bit_cast<double>(bits);
-    }
-  });
-}
 
 WalkFace WalkSurface::face(Index f) const {
   const FaceView F = view(*this, slot_of_face(f));

@@ -219,6 +219,29 @@ inline PackedTransport packed_transport(const PackedWalkFace& f, int i, const Pa
   return {Complex(re, im_out), a_out};
 }
 
+// The lookahead word of slot w (WalkSurface::ahead) from the records' twins in slot
+// numbering: for each edge e and k = 0, 1, the offset from the face across e to the face
+// across its edge j + 1 + k (j: the edge it was entered by), as a 10-bit signed field at
+// bits 20 e + 10 k; kAheadNone for a boundary on the way or an offset out of range.
+inline constexpr int kAheadBits = 10;
+inline constexpr std::int64_t kAheadNone = -(std::int64_t(1) << (kAheadBits - 1));
+inline std::uint64_t lookahead_word(const PackedWalkFace* rec, Index w) {
+  std::uint64_t bits = 0;
+  for (int e = 0; e < 3; ++e) {
+    const Index t = rec[w].twin[e];
+    for (int k = 0; k < 2; ++k) {
+      std::int64_t d = kAheadNone;
+      if (t != kInvalidIndex) {
+        const Index u = rec[t / 3].twin[(t % 3 + 1 + Index(k)) % 3];
+        if (u != kInvalidIndex) d = std::int64_t(u / 3) - std::int64_t(t / 3);
+        if (d <= kAheadNone || d >= -kAheadNone) d = kAheadNone;
+      }
+      bits |= (std::uint64_t(d) & ((1u << kAheadBits) - 1)) << (kAheadBits * (2 * e + k));
+    }
+  }
+  return bits;
+}
+
 // Everything the walk reads, precomputed once. The walk's own arrays are stored in a
 // locality order (faces along a Morton curve of their centroids, so that a face's
 // neighbours are near it in memory; docs/performance.md, "The walk's memory"), but every
@@ -325,8 +348,6 @@ class WalkSurface {
                                 const Vec3& gravity, FieldModel* consume);
   [[noreturn]] static void throw_no_field();
   double energy_in_slot(const WalkState& st, Index w) const;  // energy() with the slot known (read only with gravity)
-  // Fills ahead_ from the twins (walk.cpp); the last step of build().
-  void fill_lookahead();
 };
 
 // Walks from `start` (a state inside start.face, velocity tangent) until a limit.

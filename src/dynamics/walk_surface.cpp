@@ -192,7 +192,7 @@ WalkSurface WalkSurface::build(const HalfedgeMesh& mesh, FieldModel&& field, con
 }
 
 // consume: the caller's field (== &field), constant in each face, whose value array
-// becomes the lookahead's storage once the records hold every omega (after pass 3); the
+// becomes the lookahead's storage once the records hold every omega (after pass 1); the
 // surface then keeps no field.
 WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& field, const DiskParameters& disk,
                                     const Vec3& gravity, FieldModel* consume) {
@@ -233,48 +233,55 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
   // Between passes 1 and 2 each interior halfedge carries the shared edge's vector in its
-  // face's frame (FaceFrames::vector_to_2d of the edge's lower halfedge, head minus tail),
-  // in the bytes that will hold its final values and two that are written later: x in
-  // half[i], y's high 32 bits in angle_half[i], its low 32 bits in the record's omega
-  // (halfedges 0, 1) or face_of_slot_ (halfedge 2); and in its twin's top bit whether it
-  // is the lower halfedge of the two in the mesh's numbering (the side that computes the
-  // transport, as FaceTransport::build does). So no frame axes are kept (48 bytes per face)
-  // and pass 2 reads no positions. Pass 3 writes omega and face_of_slot_ and clears the
-  // bits; the lookahead array is made only then (fill_lookahead), so that it can take
-  // over a consumed field's values (8 bytes per face less at the peak).
-  constexpr Index kMeshLower = Index(1) << 31;
-  auto put_edge = [&](Index ws, int i, Complex d) {
-    PackedWalkFace& w = packed[ws];
+  // face's frame (FaceFrames::vector_to_2d of the edge's lower halfedge in the mesh's
+  // numbering, head minus tail), in bytes of the record that get their final values only
+  // later: x in half[i], y's high 32 bits in angle_half[i], its low 32 bits in the words of
+  // the edge directions (d2x: edges 0 and 1, d2y: edge 2), which also keep the lengths of
+  // edges 1 and 2 (d1x, d1y) until the directions are divided out of them (finish_record).
+  // So no frame axes are kept (48 bytes per face) and pass 2 reads no positions. Pass 1
+  // writes every other field's final value (omega and face_of_slot_ among them), so the
+  // field is read no more after it: a consumed field's values then hold the lookahead
+  // (8 bytes per face less at the peak), which pass 2 fills beside the transports.
+  auto put_edge = [&](PackedWalkFace& w, int i, Complex d) {
     std::uint64_t y;
     const double im = d.imag();
     std::memcpy(&y, &im, sizeof y);
     w.half[i] = d.real();
     w.angle_half[i] = std::uint32_t(y >> 32);
     const std::uint32_t low = std::uint32_t(y);
-    if (i == 2) {
-      face_of_slot[ws] = low;
-      return;
-    }
+    double& word = i == 2 ? w.d2y : w.d2x;
     std::uint64_t both;
-    std::memcpy(&both, &w.omega, sizeof both);
-    both = i == 0 ? (both & ~std::uint64_t(0xffffffffu)) | low
-                  : (both & std::uint64_t(0xffffffffu)) | (std::uint64_t(low) << 32);
-    std::memcpy(&w.omega, &both, sizeof both);
+    std::memcpy(&both, &word, sizeof both);
+    both = i == 1 ? (both & std::uint64_t(0xffffffffu)) | (std::uint64_t(low) << 32)
+                  : (both & ~std::uint64_t(0xffffffffu)) | low;
+    std::memcpy(&word, &both, sizeof both);
   };
   auto edge_of = [&](Index ws, int i) {
     const PackedWalkFace& w = packed[ws];
     std::uint64_t both;
-    std::memcpy(&both, &w.omega, sizeof both);
-    const std::uint32_t low = i == 2 ? face_of_slot[ws] : std::uint32_t(i == 0 ? both : both >> 32);
+    std::memcpy(&both, i == 2 ? &w.d2y : &w.d2x, sizeof both);
+    const std::uint32_t low = std::uint32_t(i == 1 ? both >> 32 : both);
     const std::uint64_t y = (std::uint64_t(w.angle_half[i]) << 32) | low;
     double im;
     std::memcpy(&im, &y, sizeof im);
     return Complex(w.half[i], im);
   };
+  // The edge directions, once the record's edges have been read: edge i's vector from the
+  // stored corners (the subtraction pass 1's frame corners made: corner 0 is (+0, +0),
+  // corner 1 (c1x, +0)) over its length, as pass 1 would have divided it.
+  auto finish_record = [&](Index ws) {
+    PackedWalkFace& w = packed[ws];
+    const double len[2] = {w.d1x, w.d1y};
+    const Complex e[2] = {Complex(w.c2x, w.c2y) - Complex(w.c1x, 0.0), Complex(0.0, 0.0) - Complex(w.c2x, w.c2y)};
+    Complex dir[2];
+    for (int k = 0; k < 2; ++k) dir[k] = len[k] > 0 ? e[k] / len[k] : Complex(0, 0);
+    w.d1x = dir[0].real(), w.d1y = dir[0].imag();
+    w.d2x = dir[1].real(), w.d2y = dir[1].imag();
+  };
   // Pass 1, in the mesh's order (its arrays read in sequence, measured faster than the
-  // slots' order): the frame and the face's own geometry (corners, edges, gravity),
-  // the twins in slot numbering, the edges for pass 2, and the largest grazing band (a
-  // max: any order, the same).
+  // slots' order): the frame and the face's own geometry (corners, edge lengths, gravity),
+  // omega and the mesh face of the slot, the twins in slot numbering, the edges for pass
+  // 2, and the largest grazing band (a max: any order, the same).
   std::atomic<std::uint64_t> max_band_bits{0};  // of a non-negative double: ordered as its bits
   for_blocks(nf, [&](Index begin, Index end) {
     double block_band = 0;
@@ -287,23 +294,27 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
       w.c1x = corner[1].real();
       w.c2x = corner[2].real();
       w.c2y = corner[2].imag();
-      double diameter = 0, inv_len[3];
-      Complex dir[3];  // dir[0] is (1, 0) and not stored
+      double diameter = 0, inv_len[3], len[3];
       for (int i = 0; i < 3; ++i) {
         const Complex e = corner[(i + 1) % 3] - corner[i];
         // Edge 0 is (|e0|, +0): hypot(x, +-0) = |x| exactly (C Annex F), so no call.
-        const double len = i == 0 ? e.real() : std::abs(e);
-        inv_len[i] = 1.0 / len;
-        if (i > 0) dir[i] = len > 0 ? e / len : Complex(0, 0);
-        diameter = std::max(diameter, len);
+        len[i] = i == 0 ? e.real() : std::abs(e);
+        inv_len[i] = 1.0 / len[i];
+        diameter = std::max(diameter, len[i]);
       }
       w.inv_len1 = inv_len[1], w.inv_len2 = inv_len[2];
-      w.d1x = dir[1].real(), w.d1y = dir[1].imag();
-      w.d2x = dir[2].real(), w.d2y = dir[2].imag();
+      w.d1x = len[1], w.d1y = len[2];  // until finish_record
       for (int i = 0; i < 3; ++i) {
         const double band = std::max(1e-12, kEdgeDirectionNoise * diameter * inv_len[i]);
         if (band > block_band) block_band = band;  // NaN (a zero-length edge): left out
       }
+      // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin
+      // too, where it is only used as a scale.
+      w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
+      // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
+      // omega to 0 keeps 1/omega finite where it is used.
+      if (std::abs(w.omega) < 1e-290) w.omega = 0;
+      face_of_slot[ws] = f;
       if (any_gravity) {
         acceleration[ws] = {dot(gravity, fr.x_axis), dot(gravity, fr.y_axis)};
         gravity_origin[ws] = dot(gravity, pos[t[0]]);
@@ -315,14 +326,14 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
           w.half[i] = 0, w.angle_half[i] = 0, w.twin[i] = kInvalidIndex;
           continue;
         }
-        w.twin[i] = (3 * slot[tw / 3] + tw % 3) | (h < tw ? kMeshLower : 0);
+        w.twin[i] = 3 * slot[tw / 3] + tw % 3;
         // The edge vector the transport takes for both faces, head minus tail of the
         // edge's lower halfedge (halfedge 3f + i runs from corner i to corner i + 1: the
         // same positions, subtracted in the same order), in this face's frame.
         const Vec3& a = pos[t[i]];
         const Vec3& b = pos[t[(i + 1) % 3]];
         const Vec3 edge = h < tw ? b - a : a - b;
-        put_edge(ws, i, {dot(edge, fr.x_axis), dot(edge, fr.y_axis)});
+        put_edge(w, i, {dot(edge, fr.x_axis), dot(edge, fr.y_axis)});
       }
     }
     std::uint64_t bits;
@@ -335,58 +346,6 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
     const std::uint64_t bits = max_band_bits.load();
     std::memcpy(&s.max_band_, &bits, sizeof bits);
   }
-  // Pass 2, in slot order (the neighbours' records are near): the crossings, the
-  // transport rotation of docs/model.md section 5 computed as FaceTransport::build
-  // computes it (same expressions, same bits): each interior edge once, by the face of its
-  // lower halfedge in the mesh's numbering, from the two edge vectors pass 1 left. Its two
-  // halves (PackedWalkFace) go to both records, over those vectors (each field has one
-  // reader-writer).
-  for_blocks(nf, [&](Index begin, Index end) {
-    for (Index ws = begin; ws < end; ++ws) {
-      for (int i = 0; i < 3; ++i) {
-        const Index tw_bits = packed[ws].twin[i];
-        if (tw_bits == kInvalidIndex || !(tw_bits & kMeshLower)) continue;  // boundary, or done by the twin
-        const Index tw = tw_bits & ~kMeshLower;
-        const Index wg = tw / 3;
-        const int j = int(tw % 3);
-        const Complex d_f = edge_of(ws, i), d_g = edge_of(wg, j);
-        Complex rho = d_g * std::conj(d_f);
-        const double r = std::abs(rho);
-        rho = r > 0 ? rho / r : Complex{1.0, 0.0};
-        const Complex back = std::conj(rho);
-        const double angle = principal_angle(rho);
-        // Stored for the lower slot halfedge's direction: rho (and its angle) if that is
-        // this face's, else the twin's, conj(rho) and conjugate_angle (walk.h).
-        const bool lower = 3 * ws + Index(i) < tw;
-        const Complex canon = lower ? rho : back;
-        const double canon_angle = lower ? angle : conjugate_angle(angle, back);
-        std::uint64_t bits;
-        std::memcpy(&bits, &canon_angle, sizeof bits);
-        PackedWalkFace& L = packed[lower ? ws : wg];
-        PackedWalkFace& H = packed[lower ? wg : ws];
-        const int il = lower ? i : j, ih = lower ? j : i;
-        L.half[il] = canon.real(), L.angle_half[il] = std::uint32_t(bits >> 32);
-        H.half[ih] = canon.imag(), H.angle_half[ih] = std::uint32_t(bits);
-      }
-    }
-  });
-  // Pass 3, in the mesh's order: omega, the mesh face of each slot, and the twins without
-  // the bit.
-  for_blocks(nf, [&](Index begin, Index end) {
-    for (Index f = begin; f < end; ++f) {
-      const Index ws = slot[f];
-      PackedWalkFace& w = packed[ws];
-      // omega = L B_f / m (docs/model.md section 4); the face mean for linear / galerkin
-      // too, where it is only used as a scale.
-      w.omega = disk.spin_momentum * field.face_mean(f) / disk.mass;
-      // An orbit radius beyond 1e290 |v| is a straight line to every digit; flushing such
-      // omega to 0 keeps 1/omega finite where it is used.
-      if (std::abs(w.omega) < 1e-290) w.omega = 0;
-      face_of_slot[ws] = f;
-      for (Index& tw : w.twin)
-        if (tw != kInvalidIndex) tw &= ~kMeshLower;
-    }
-  });
   // The field is read no more: a consumed one's values (F doubles, on huge pages) hold
   // the lookahead from here on.
   if (consume != nullptr) {
@@ -395,7 +354,62 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   } else {
     resize_huge(s.ahead_, nf);
   }
-  s.fill_lookahead();
+  double* const ahead = s.ahead_.data();
+  // Pass 2, in slot order (the neighbours' records are near): the crossings, the
+  // transport rotation of docs/model.md section 5 computed as FaceTransport::build
+  // computes it (same expressions, same bits): each interior edge once, from the two edge
+  // vectors pass 1 left, with the roles FaceTransport gives the faces (f: the face of the
+  // edge's lower halfedge in the mesh's numbering). Its two halves (PackedWalkFace) go to
+  // both records, over those vectors. Each edge is done at its lower slot halfedge, so a
+  // record's vectors are all read once its slot is done and those of its neighbours in
+  // lower slots are: then its directions are finished (finish_record) in the same sweep,
+  // unless a neighbour lies outside the block (another thread may still read its vectors,
+  // or, a slot lower, have read them not yet): those few wait for the blocks' end. The
+  // lookahead word of each slot too (the twins are final since pass 1). Each field has one
+  // reader-writer; any thread count, the same bits.
+  const Index nblocks = (nf + kBlock - 1) / kBlock;
+  std::vector<std::vector<Index>> waiting(nblocks);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nblocks, 1), [&](const tbb::blocked_range<Index>& r) {
+    for (Index b = r.begin(); b < r.end(); ++b) {
+      const Index begin = b * kBlock, end = std::min(nf, begin + kBlock);
+      for (Index ws = begin; ws < end; ++ws) {
+        bool inside = true;
+        for (int i = 0; i < 3; ++i) {
+          const Index tw = packed[ws].twin[i];
+          if (tw == kInvalidIndex) continue;
+          const Index wg = tw / 3;
+          const int j = int(tw % 3);
+          inside &= wg >= begin && wg < end;
+          if (3 * ws + Index(i) > tw) continue;  // done at the twin's slot
+          // f: the face of the mesh's lower halfedge of the two (FaceTransport's).
+          const bool mesh_lower = 3 * face_of_slot[ws] + Index(i) < 3 * face_of_slot[wg] + Index(j);
+          const Complex d_ws = edge_of(ws, i), d_wg = edge_of(wg, j);
+          const Complex d_f = mesh_lower ? d_ws : d_wg, d_g = mesh_lower ? d_wg : d_ws;
+          Complex rho = d_g * std::conj(d_f);
+          const double r = std::abs(rho);
+          rho = r > 0 ? rho / r : Complex{1.0, 0.0};
+          const Complex back = std::conj(rho);
+          const double angle = principal_angle(rho);
+          // Stored for the lower slot halfedge's direction (this one): rho (and its
+          // angle) if f is this face, else conj(rho) and conjugate_angle (walk.h).
+          const Complex canon = mesh_lower ? rho : back;
+          const double canon_angle = mesh_lower ? angle : conjugate_angle(angle, back);
+          std::uint64_t bits;
+          std::memcpy(&bits, &canon_angle, sizeof bits);
+          PackedWalkFace& L = packed[ws];
+          PackedWalkFace& H = packed[wg];
+          L.half[i] = canon.real(), L.angle_half[i] = std::uint32_t(bits >> 32);
+          H.half[j] = canon.imag(), H.angle_half[j] = std::uint32_t(bits);
+        }
+        ahead[ws] = std::bit_cast<double>(lookahead_word(packed, ws));
+        if (inside) finish_record(ws);
+        else waiting[b].push_back(ws);
+      }
+    }
+  });
+  tbb::parallel_for(Index(0), nblocks, [&](Index b) {
+    for (const Index ws : waiting[b]) finish_record(ws);
+  });
   return s;
 }
 
