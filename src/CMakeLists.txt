@@ -27,6 +27,16 @@ endforeach()
 # products there, so that both clones give the same bits.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/geometry/face_frames.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
+# The walk's inlining by each function's own size, not the file's: GCC caps how much a
+# translation unit may grow by inlining (inline-unit-growth) once it is larger than
+# large-unit-insns, so that any change elsewhere in walk.cpp (a function removed, one
+# added) redecided what is inlined into the hot loops and moved the cached walk by up to
+# 6% either way (docs/performance.md, "Eighth pass"). Raised for this file, the cap does
+# not apply; bench_walk_oracle's copy of the file takes the same (tools/bench).
+set(GG_WALK_COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:--param=large-unit-insns=200000>)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/walk.cpp PROPERTIES
+  COMPILE_OPTIONS "${GG_WALK_COMPILE_OPTIONS}")
+set(GG_WALK_COMPILE_OPTIONS "${GG_WALK_COMPILE_OPTIONS}" PARENT_SCOPE)
 if(GG_CGAL_SOURCES)
   add_library(gyrogauss_cgal OBJECT ${GG_CGAL_SOURCES})
   target_include_directories(gyrogauss_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,4 +24,7 @@ target_link_libraries(assimp_read PRIVATE assimp::assimp)
 if(TARGET bench_walk_oracle)
   target_sources(bench_walk_oracle PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/dynamics/walk.cpp)
   target_compile_definitions(bench_walk_oracle PRIVATE GG_WALK_ORACLE)
+  # The library's options for that file (src/CMakeLists.txt: GG_WALK_COMPILE_OPTIONS).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../../src/dynamics/walk.cpp PROPERTIES
+    COMPILE_OPTIONS "${GG_WALK_COMPILE_OPTIONS}")
 endif()
