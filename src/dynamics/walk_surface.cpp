@@ -8,6 +8,9 @@
 #include <limits>
 #include <numbers>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -31,6 +34,27 @@ template <class Body>
 void for_blocks(Index n, Body&& body) {
   tbb::parallel_for(tbb::blocked_range<Index>(0, n, kBlock),
                     [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); });
+}
+
+// Pass 1 writes each record whole, in the mesh's order, to slots scattered over memory no
+// core has read: stored through the caches, each record's two lines would first be read
+// from memory (and those pages were just zeroed by the kernel) only to be overwritten.
+// Streaming stores skip that read: the set-up 0.92-0.93 of the time (docs/performance.md,
+// "Eighth pass"). The same bytes land either way; stream_fence() makes them visible to the
+// other threads before the block's task ends.
+inline void stream_record(PackedWalkFace* to, const PackedWalkFace& from) {
+#if defined(__SSE2__)
+  const __m128i* src = reinterpret_cast<const __m128i*>(&from);
+  __m128i* dst = reinterpret_cast<__m128i*>(to);
+  for (int k = 0; k < int(sizeof(PackedWalkFace) / sizeof(__m128i)); ++k) _mm_stream_si128(dst + k, _mm_load_si128(src + k));
+#else
+  *to = from;
+#endif
+}
+inline void stream_fence() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
 }
 
 template <class T>
@@ -289,7 +313,7 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
       const Index ws = slot[f];
       const Triangle& t = tris[f];
       const FaceFrame fr = face_frame(pos[t[0]], pos[t[1]], pos[t[2]]);
-      PackedWalkFace& w = packed[ws];
+      PackedWalkFace w{};  // built here, then streamed to its slot (stream_record)
       const Complex* corner = fr.corner;
       w.c1x = corner[1].real();
       w.c2x = corner[2].real();
@@ -335,7 +359,9 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
         const Vec3 edge = h < tw ? b - a : a - b;
         put_edge(w, i, {dot(edge, fr.x_axis), dot(edge, fr.y_axis)});
       }
+      stream_record(packed + ws, w);
     }
+    stream_fence();
     std::uint64_t bits;
     std::memcpy(&bits, &block_band, sizeof bits);
     std::uint64_t seen = max_band_bits.load();
