@@ -393,12 +393,28 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   // or, a slot lower, have read them not yet): those few wait for the blocks' end. The
   // lookahead word of each slot too (the twins are final since pass 1). Each field has one
   // reader-writer; any thread count, the same bits.
+  constexpr Index kAheadSlots = 16;
   const Index nblocks = (nf + kBlock - 1) / kBlock;
   std::vector<std::vector<Index>> waiting(nblocks);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nblocks, 1), [&](const tbb::blocked_range<Index>& r) {
     for (Index b = r.begin(); b < r.end(); ++b) {
       const Index begin = b * kBlock, end = std::min(nf, begin + kBlock);
       for (Index ws = begin; ws < end; ++ws) {
+        // The neighbours in higher slots a few records on (the edges done there): in the
+        // Morton order most are near, but a few are far ahead, not yet read by anyone,
+        // and waiting for them was a third of this pass (perf). 16 records on (8 and 32
+        // measured the same): the set-up 0.93 of the time (docs/performance.md, "Eighth
+        // pass"). A hint only.
+        if (ws + kAheadSlots < nf) {
+          const PackedWalkFace& a = packed[ws + kAheadSlots];
+          for (int i = 0; i < 3; ++i) {
+            const Index tw = a.twin[i];
+            if (tw == kInvalidIndex || tw / 3 <= ws + kAheadSlots) continue;
+            const char* q = reinterpret_cast<const char*>(packed + tw / 3);
+            __builtin_prefetch(q, 1);
+            __builtin_prefetch(q + 64, 1);
+          }
+        }
         bool inside = true;
         for (int i = 0; i < 3; ++i) {
           const Index tw = packed[ws].twin[i];
