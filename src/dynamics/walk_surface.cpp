@@ -2,6 +2,7 @@
 // (docs/performance.md, "The walk's memory"). Kept apart from the walk loop (walk.cpp).
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -395,7 +396,9 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
   // reader-writer; any thread count, the same bits.
   constexpr Index kAheadSlots = 16;
   const Index nblocks = (nf + kBlock - 1) / kBlock;
-  std::vector<std::vector<Index>> waiting(nblocks);
+  // The slots that wait, one bit each (a block's 8192 slots own whole words).
+  static_assert(kBlock % 64 == 0);
+  std::vector<std::uint64_t> waiting((std::size_t(nf) + 63) / 64, 0);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nblocks, 1), [&](const tbb::blocked_range<Index>& r) {
     for (Index b = r.begin(); b < r.end(); ++b) {
       const Index begin = b * kBlock, end = std::min(nf, begin + kBlock);
@@ -445,12 +448,13 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
         }
         ahead[ws] = std::bit_cast<double>(lookahead_word(packed, ws));
         if (inside) finish_record(ws);
-        else waiting[b].push_back(ws);
+        else waiting[ws / 64] |= std::uint64_t(1) << (ws % 64);
       }
     }
   });
-  tbb::parallel_for(Index(0), nblocks, [&](Index b) {
-    for (const Index ws : waiting[b]) finish_record(ws);
+  tbb::parallel_for(std::size_t(0), waiting.size(), [&](std::size_t k) {
+    for (std::uint64_t bits = waiting[k]; bits != 0; bits &= bits - 1)
+      finish_record(Index(64 * k) + Index(std::countr_zero(bits)));
   });
   return s;
 }
