@@ -40,7 +40,7 @@ void for_blocks(Index n, Body&& body) {
 // Pass 1 writes each record whole, in the mesh's order, to slots scattered over memory no
 // core has read: stored through the caches, each record's two lines would first be read
 // from memory (and those pages were just zeroed by the kernel) only to be overwritten.
-// Streaming stores skip that read: the set-up 0.92-0.93 of the time (docs/performance.md,
+// Streaming stores skip that read: the set-up 0.86-0.93 of the time (docs/performance.md,
 // "Eighth pass"). The same bytes land either way; stream_fence() makes them visible to the
 // other threads before the block's task ends.
 inline void stream_record(PackedWalkFace* to, const PackedWalkFace& from) {
