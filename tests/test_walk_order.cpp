@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
 #include "dynamics/walk.h"
 #include "geometry/field_model.h"
 #include "geometry/transport.h"
@@ -73,6 +75,52 @@ TEST(WalkOrder, LookaheadNamesTheFacesTwoCrossingsOn) {
         }
       }
     EXPECT_GT(double(held), 0.8 * double(possible)) << held << " of " << possible;
+  }
+}
+
+// The slots are the Morton order of the face centroids (docs/performance.md, "The walk's
+// memory"), recomputed here independently of walk_surface.cpp's radix sort: the code
+// interleaved bit by bit, the pairs (code, face) by std::sort. Meshes from 20 to 81,920
+// faces (three to five digits of the radix sort; the largest also sorted in parallel
+// chunks, at 2 threads).
+TEST(WalkOrder, SlotsAreTheMortonOrderOfTheCentroids) {
+  std::vector<TriangleSoup> soups = meshes();
+  for (int level : {0, 1, 6}) soups.push_back(unit_icosphere(level));
+  for (const TriangleSoup& soup : soups) {
+    const HalfedgeMesh mesh = HalfedgeMesh::build(soup);
+    const FieldModel field = FieldModel::build(mesh, FieldModelKind::face);
+    const Index nf = mesh.num_faces();
+    int index_bits = 1;
+    while ((std::uint64_t(1) << index_bits) < std::uint64_t(nf)) ++index_bits;
+    const int axis_bits = std::min(21, (64 - index_bits) / 3);
+    const double axis_max = double((std::uint64_t(1) << axis_bits) - 1);
+    Vec3 lo = mesh.positions()[0], hi = lo;
+    for (const Vec3& p : mesh.positions()) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    std::vector<std::pair<std::uint64_t, Index>> order(nf);
+    for (Index f = 0; f < nf; ++f) {
+      const Triangle& t = mesh.triangles()[f];
+      const Vec3 c = mesh.positions()[t[0]] + mesh.positions()[t[1]] + mesh.positions()[t[2]];
+      const double cs[3] = {c.x - 3.0 * lo.x, c.y - 3.0 * lo.y, c.z - 3.0 * lo.z};
+      std::uint64_t code = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double q = cs[axis] * (axis_max / (3.0 * extent));
+        const std::uint64_t cell = std::uint64_t(q > 0 ? std::min(q, axis_max) : 0.0);
+        for (int bit = 0; bit < axis_bits; ++bit) code |= ((cell >> bit) & 1) << (3 * bit + axis);
+      }
+      order[f] = {code, f};
+    }
+    std::sort(order.begin(), order.end());
+    for (int threads : {1, 2}) {
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        const WalkSurface S = WalkSurface::build(mesh, field, {1.0, 0.4, 1.0}, {});
+        for (Index w = 0; w < nf; ++w) ASSERT_EQ(S.slot_of_face(order[w].second), w) << nf << " faces, " << threads << " threads";
+      });
+    }
   }
 }
 

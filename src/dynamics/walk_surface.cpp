@@ -66,9 +66,18 @@ void resize_huge(Uninit<T>& v, std::size_t n) {
 }
 
 // The locality order of the walk's arrays (docs/performance.md, "The walk's memory"): faces
-// sorted by the Morton code of their centroids (21 bits per axis in the bounding box),
-// ties by the mesh's index, by a least-significant-digit radix sort (16-bit digits). A
-// path's next face is then usually a few records away, on the same huge page.
+// sorted by the Morton code of their centroids in the bounding box, ties by the mesh's
+// index. A path's next face is then usually a few records away, on the same huge page.
+// Each face is one 64-bit word, its Morton code above its mesh index: sorting the words
+// sorts by code, then index. The index takes the bits F - 1 needs (21 at 1.31M faces, 24 at
+// 10M), the code the rest, in whole bits per axis (b = 14 at 1.31M faces, 13 at 10M, at most
+// 21, at least 11 for the walk's 715M faces): cells 1/2^b of the box wide, smaller than a
+// face of any mesh with fewer than about (2^b)^2 faces spread over its box (16 cells per face
+// width at 1.31M, 3 at 10M). A least-significant-digit radix sort of the code's bits in
+// three or four digits of at most 14 bits (16,384 buckets: the counts and the write front
+// stay in the core's caches). The result is the only order of distinct words, whatever the
+// schedule or the number of chunks. (Until the eighth pass: 21 bits per axis, the code and
+// the index in separate arrays, four passes of 16 bits; about 0.6 of the time now.)
 // slot[f]: the slot of face f.
 Slots morton_slots(const HalfedgeMesh& mesh) {
   const Index nf = mesh.num_faces();
@@ -80,9 +89,12 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
+  const int index_bits = std::max(1, int(std::bit_width(std::uint64_t(nf > 0 ? nf - 1 : 0))));
+  const int axis_bits = std::min(21, (64 - index_bits) / 3);
+  const std::uint64_t axis_max = (std::uint64_t(1) << axis_bits) - 1;
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double scale = extent > 0 && std::isfinite(extent) ? double((1u << 21) - 1) / (3.0 * extent) : 0.0;
-  auto spread = [](std::uint64_t x) {  // 21 bits -> every third bit
+  const double scale = extent > 0 && std::isfinite(extent) ? double(axis_max) / (3.0 * extent) : 0.0;
+  auto spread = [](std::uint64_t x) {  // up to 21 bits -> every third bit
     x &= 0x1fffff;
     x = (x | x << 32) & 0x1f00000000ffffULL;
     x = (x | x << 16) & 0x1f0000ff0000ffULL;
@@ -93,109 +105,89 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
   };
   auto quantize = [&](double c, double l) {
     const double q = (c - 3.0 * l) * scale;
-    return std::uint64_t(q > 0 ? std::min(q, double((1u << 21) - 1)) : 0.0);
+    return std::uint64_t(q > 0 ? std::min(q, double(axis_max)) : 0.0);
   };
-  // The keys (in parallel blocks), then a stable sort of the (key, face) pairs by key,
-  // least significant digit first, kDigits digits of kBits bits: the result is the only
-  // stable order, whatever the schedule or the number of chunks.
-  constexpr int kBits = 16;  // 8, 11 and 13 measured no faster
-  constexpr int kDigits = (63 + kBits - 1) / kBits;
-  constexpr Index kBuckets = Index(1) << kBits;
-  constexpr std::uint64_t kMask = kBuckets - 1;
-  Uninit<std::uint64_t> key, key2;
-  resize_huge(key, nf);
-  resize_huge(key2, nf);
-  Slots a, b;
-  resize_huge(a, nf);
-  resize_huge(b, nf);
-  std::uint64_t* k0 = key.data();
-  std::uint64_t* k1 = key2.data();
+  const int code_bits = 3 * axis_bits;
+  const int digits = (code_bits + 13) / 14;
+  const int digit_bits = (code_bits + digits - 1) / digits;
+  const Index buckets = Index(1) << digit_bits;
+  const std::uint64_t digit_mask = buckets - 1;
+  const std::uint64_t index_mask = (std::uint64_t(1) << index_bits) - 1;
+  Uninit<std::uint64_t> word, word2;
+  resize_huge(word, nf);
+  resize_huge(word2, nf);
+  Slots slot;
+  resize_huge(slot, nf);
+  std::uint64_t* w0 = word.data();
+  std::uint64_t* w1 = word2.data();
   for_blocks(nf, [&](Index begin, Index end) {
     for (Index f = begin; f < end; ++f) {
       const Triangle& t = tris[f];
       const Vec3 c = pos[t[0]] + pos[t[1]] + pos[t[2]];
-      k0[f] = spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
+      const std::uint64_t code =
+          spread(quantize(c.x, lo.x)) | spread(quantize(c.y, lo.y)) << 1 | spread(quantize(c.z, lo.z)) << 2;
+      w0[f] = code << index_bits | f;
     }
   });
-  // Ping-pong between (k0, faces in a) and (k1, b); the first pass reads the faces in
-  // order (no array), the last writes each face's slot instead of moving it. scatter moves
-  // positions [begin, end) by digit d, c holding where each bucket's next one goes.
-  Index* o0 = a.data();
-  Index* o1 = b.data();
+  // scatter moves positions [begin, end) of w0 by digit d to w1, c holding where each
+  // bucket's next one goes; the last digit writes each face's slot instead of moving it.
+  Index* const out = slot.data();
   auto scatter = [&](int d, Index begin, Index end, Index* const c) {
-    const int shift = d * kBits;
-    const std::uint64_t* const from = k0;
-    std::uint64_t* const to = k1;
-    const Index* const faces = o0;
-    Index* const out = o1;
-    if (d == kDigits - 1) {
-      for (Index i = begin; i < end; ++i) out[faces[i]] = c[(from[i] >> shift) & kMask]++;
-    } else if (d == 0) {
-      for (Index f = begin; f < end; ++f) {
-        const std::uint64_t k = from[f];
-        const Index w = c[k & kMask]++;
-        to[w] = k;
-        out[w] = f;
-      }
+    const int shift = index_bits + d * digit_bits;
+    const std::uint64_t* const from = w0;
+    std::uint64_t* const to = w1;
+    if (d == digits - 1) {
+      for (Index i = begin; i < end; ++i) out[from[i] & index_mask] = c[(from[i] >> shift) & digit_mask]++;
     } else {
-      for (Index i = begin; i < end; ++i) {
-        const std::uint64_t k = from[i];
-        const Index w = c[(k >> shift) & kMask]++;
-        to[w] = k;
-        out[w] = faces[i];
-      }
+      for (Index i = begin; i < end; ++i) to[c[(from[i] >> shift) & digit_mask]++] = from[i];
     }
   };
-  auto next_pass = [&] {
-    std::swap(k0, k1);
-    std::swap(o0, o1);
-  };
-  const int chunks = nf >= 4 * kBuckets ? std::max(1, tbb::this_task_arena::max_concurrency()) : 1;
+  const int chunks = nf >= 4 * buckets ? std::max(1, tbb::this_task_arena::max_concurrency()) : 1;
   if (chunks == 1) {
-    // One thread: every digit's histogram from one read of the keys.
-    std::vector<Index> count(std::size_t(kDigits) * kBuckets, 0);
+    // One thread: every digit's histogram from one read of the words.
+    std::vector<Index> count(std::size_t(digits) * buckets, 0);
     for (Index f = 0; f < nf; ++f) {
-      const std::uint64_t k = k0[f];
-      for (int d = 0; d < kDigits; ++d) ++count[std::size_t(d) * kBuckets + ((k >> (d * kBits)) & kMask)];
+      const std::uint64_t k = w0[f] >> index_bits;
+      for (int d = 0; d < digits; ++d) ++count[std::size_t(d) * buckets + ((k >> (d * digit_bits)) & digit_mask)];
     }
-    for (int d = 0; d < kDigits; ++d) {
+    for (int d = 0; d < digits; ++d) {
       Index sum = 0;
-      for (Index* c = count.data() + std::size_t(d) * kBuckets, *e = c + kBuckets; c != e; ++c) {
+      for (Index* c = count.data() + std::size_t(d) * buckets, *e = c + buckets; c != e; ++c) {
         const Index n = *c;
         *c = sum;
         sum += n;
       }
-      scatter(d, 0, nf, count.data() + std::size_t(d) * kBuckets);
-      next_pass();
+      scatter(d, 0, nf, count.data() + std::size_t(d) * buckets);
+      std::swap(w0, w1);
     }
   } else {
     // Several: each pass histograms and scatters contiguous chunks of positions in
     // parallel, chunk c's elements of a bucket placed after those of chunks before it (so
     // the pass is as stable as the serial one, and the result the same).
-    std::vector<Index> count(std::size_t(chunks) * kBuckets);
+    std::vector<Index> count(std::size_t(chunks) * buckets);
     auto chunk_begin = [&](int c) { return Index(std::uint64_t(nf) * unsigned(c) / unsigned(chunks)); };
-    for (int d = 0; d < kDigits; ++d) {
-      const int shift = d * kBits;
+    for (int d = 0; d < digits; ++d) {
+      const int shift = index_bits + d * digit_bits;
       tbb::parallel_for(0, chunks, [&](int c) {
-        Index* const n = count.data() + std::size_t(c) * kBuckets;
-        std::fill(n, n + kBuckets, Index(0));
-        for (Index i = chunk_begin(c), e = chunk_begin(c + 1); i < e; ++i) ++n[(k0[i] >> shift) & kMask];
+        Index* const n = count.data() + std::size_t(c) * buckets;
+        std::fill(n, n + buckets, Index(0));
+        for (Index i = chunk_begin(c), e = chunk_begin(c + 1); i < e; ++i) ++n[(w0[i] >> shift) & digit_mask];
       });
       Index sum = 0;
-      for (Index bucket = 0; bucket < kBuckets; ++bucket)
+      for (Index bucket = 0; bucket < buckets; ++bucket)
         for (int c = 0; c < chunks; ++c) {
-          Index& x = count[std::size_t(c) * kBuckets + bucket];
+          Index& x = count[std::size_t(c) * buckets + bucket];
           const Index n = x;
           x = sum;
           sum += n;
         }
       tbb::parallel_for(0, chunks, [&](int c) {
-        scatter(d, chunk_begin(c), chunk_begin(c + 1), count.data() + std::size_t(c) * kBuckets);
+        scatter(d, chunk_begin(c), chunk_begin(c + 1), count.data() + std::size_t(c) * buckets);
       });
-      next_pass();
+      std::swap(w0, w1);
     }
   }
-  return o0 == a.data() ? std::move(a) : std::move(b);
+  return slot;
 }
 
 }  // namespace
@@ -249,7 +241,7 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
     resize_huge(s.gravity_origin_, nf);
   }
   s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh));
-  release_freed_memory(std::size_t(nf) * 20);  // the sort's two key arrays and its other index array
+  release_freed_memory(std::size_t(nf) * 16);  // the sort's two word arrays
   PackedWalkFace* const packed = s.packed_.data() + 1;
   Index* const face_of_slot = s.face_of_slot_.data();
   Complex* const acceleration = s.acceleration_.data();
