@@ -78,8 +78,12 @@ void resize_huge(Uninit<T>& v, std::size_t n) {
 // stay in the core's caches). The result is the only order of distinct words, whatever the
 // schedule or the number of chunks. (Until the eighth pass: 21 bits per axis, the code and
 // the index in separate arrays, four passes of 16 bits; about 0.6 of the time now.)
-// slot[f]: the slot of face f.
-Slots morton_slots(const HalfedgeMesh& mesh) {
+// slot[f]: the slot of face f. scratch: room for 2 F words, which the sort overwrites (the
+// records' storage, not yet written: so the sort takes no memory of its own, and the pages
+// it touches first are the records', not 21 MB more at 1.31M faces that the kernel would
+// clear and the heap then give back).
+using ScratchWord [[gnu::may_alias]] = std::uint64_t;
+Slots morton_slots(const HalfedgeMesh& mesh, ScratchWord* scratch) {
   const Index nf = mesh.num_faces();
   const auto pos = mesh.positions();
   const auto tris = mesh.triangles();
@@ -113,13 +117,10 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
   const Index buckets = Index(1) << digit_bits;
   const std::uint64_t digit_mask = buckets - 1;
   const std::uint64_t index_mask = (std::uint64_t(1) << index_bits) - 1;
-  Uninit<std::uint64_t> word, word2;
-  resize_huge(word, nf);
-  resize_huge(word2, nf);
   Slots slot;
   resize_huge(slot, nf);
-  std::uint64_t* w0 = word.data();
-  std::uint64_t* w1 = word2.data();
+  ScratchWord* w0 = scratch;
+  ScratchWord* w1 = scratch + nf;
   for_blocks(nf, [&](Index begin, Index end) {
     for (Index f = begin; f < end; ++f) {
       const Triangle& t = tris[f];
@@ -134,8 +135,8 @@ Slots morton_slots(const HalfedgeMesh& mesh) {
   Index* const out = slot.data();
   auto scatter = [&](int d, Index begin, Index end, Index* const c) {
     const int shift = index_bits + d * digit_bits;
-    const std::uint64_t* const from = w0;
-    std::uint64_t* const to = w1;
+    const ScratchWord* const from = w0;
+    ScratchWord* const to = w1;
     if (d == digits - 1) {
       for (Index i = begin; i < end; ++i) out[from[i] & index_mask] = c[(from[i] >> shift) & digit_mask]++;
     } else {
@@ -240,8 +241,13 @@ WalkSurface WalkSurface::build_impl(const HalfedgeMesh& mesh, const FieldModel& 
     s.acceleration_.resize(nf);  // a zero fill (std::vector<Complex>), on huge pages at least
     resize_huge(s.gravity_origin_, nf);
   }
-  s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh));
-  release_freed_memory(std::size_t(nf) * 16);  // the sort's two word arrays
+  static_assert(sizeof(PackedWalkFace) >= 2 * sizeof(std::uint64_t));
+  s.frames_ = FaceFrames::without_axes(mesh, morton_slots(mesh, reinterpret_cast<ScratchWord*>(s.packed_.data() + 1)));
+  // The heap's free pages back to the kernel before the records are written (for a big
+  // build: release_freed_memory's threshold, with the sort's 16 bytes per face as the
+  // measure of size): the sort frees little now, but what the caller freed since its last
+  // trim stays resident otherwise (`simulate` on 1.31M faces peaked 0.3-1.8 MB higher).
+  release_freed_memory(std::size_t(nf) * 16);
   PackedWalkFace* const packed = s.packed_.data() + 1;
   Index* const face_of_slot = s.face_of_slot_.data();
   Complex* const acceleration = s.acceleration_.data();
