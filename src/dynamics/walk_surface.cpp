@@ -72,12 +72,14 @@ void resize_huge(Uninit<T>& v, std::size_t n) {
 // sorts by code, then index. The index takes the bits F - 1 needs (21 at 1.31M faces, 24 at
 // 10M), the code the rest, in whole bits per axis (b = 14 at 1.31M faces, 13 at 10M, at most
 // 21, at least 11 for the walk's 715M faces): cells 1/2^b of the box wide, smaller than a
-// face of any mesh with fewer than about (2^b)^2 faces spread over its box (16 cells per face
-// width at 1.31M, 3 at 10M). A least-significant-digit radix sort of the code's bits in
+// face of any mesh with fewer than about (2^b)^2 faces spread over its box (about 30 cells
+// per edge on the 1.31M-face ellipsoid of the benchmarks, 6 on the 10.24M-face torus). A least-significant-digit radix sort of the code's bits in
 // three or four digits of at most 14 bits (16,384 buckets: the counts and the write front
 // stay in the core's caches). The result is the only order of distinct words, whatever the
 // schedule or the number of chunks. (Until the eighth pass: 21 bits per axis, the code and
-// the index in separate arrays, four passes of 16 bits; about 0.6 of the time now.)
+// the index in separate arrays, four passes of 16 bits; the whole set-up takes 0.94 of its
+// time with this sort, and the wander's slots are as near each other as they were:
+// docs/performance.md, "Eighth pass".)
 // slot[f]: the slot of face f. scratch: room for 2 F words, which the sort overwrites (the
 // records' storage, not yet written: so the sort takes no memory of its own, and the pages
 // it touches first are the records', not 21 MB more at 1.31M faces that the kernel would
