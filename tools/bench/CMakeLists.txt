@@ -1,6 +1,7 @@
 # One Google Benchmark executable per tools/bench/bench_*.cpp (globbed: adding a
 # benchmark is adding a file). Each file provides its own main (BENCHMARK_MAIN() or a
-# custom one). Benchmarks measure speed; they are not tests and are not run by ctest.
+# custom one). Benchmarks measure speed; they are not tests and are not run by ctest
+# (only the scripts' handling of their arguments is: bench_scripts, below).
 # assimp is linked too: bench_load compares our loader with assimp's plain read.
 file(GLOB GG_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${GG_BENCH_SOURCES})
@@ -28,3 +29,8 @@ if(TARGET bench_walk_oracle)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/../../src/dynamics/walk.cpp PROPERTIES
     COMPILE_OPTIONS "${GG_WALK_COMPILE_OPTIONS}")
 endif()
+
+# bench_pairs.sh and walk_ratios.sh (the paired comparisons docs/performance.md quotes):
+# their exit codes and messages on bad arguments, and one real comparison's output line.
+add_test(NAME bench_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_scripts.sh $<TARGET_FILE:bench_walk>)
+set_tests_properties(bench_scripts PROPERTIES TIMEOUT 300)
