@@ -73,9 +73,9 @@ void resize_huge(Uninit<T>& v, std::size_t n) {
 // 10M), the code the rest, in whole bits per axis (b = 14 at 1.31M faces, 13 at 10M, at most
 // 21, at least 11 for the walk's 715M faces): cells 1/2^b of the box wide, smaller than a
 // face of any mesh with fewer than about (2^b)^2 faces spread over its box (about 30 cells
-// per edge on the 1.31M-face ellipsoid of the benchmarks, 6 on the 10.24M-face torus). A least-significant-digit radix sort of the code's bits in
-// three or four digits of at most 14 bits (16,384 buckets: the counts and the write front
-// stay in the core's caches). The result is the only order of distinct words, whatever the
+// per edge on the 1.31M-face ellipsoid of the benchmarks, 6 on the 10.24M-face torus). A
+// least-significant-digit radix sort of the code's bits in three or four digits of at most
+// 14 bits (16,384 buckets: the counts and the write front stay in the core's caches). The result is the only order of distinct words, whatever the
 // schedule or the number of chunks. (Until the eighth pass: 21 bits per axis, the code and
 // the index in separate arrays, four passes of 16 bits; the whole set-up takes 0.94 of its
 // time with this sort, and the wander's slots are as near each other as they were:

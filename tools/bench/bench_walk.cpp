@@ -141,6 +141,44 @@ void BM_WanderBigL0(benchmark::State& s) { wander(s, 8, 0.0); }
 void BM_WanderCachedFace(benchmark::State& s) { wander(s, 3, 0.3); }
 void BM_WanderBigFace(benchmark::State& s) { wander(s, 8, 0.3); }
 
+// Not a timing: how near each other the wander's faces lie in the locality order on the
+// 1.31M-face ellipsoid (range(0) = 0: L = 0, 1: the face model), the fractions of crossings
+// whose next face is within 1, 8, 64 and 511 slots of the last (the lookahead's range), and
+// that change huge page (2 MB of records): the order's figures in docs/performance.md.
+struct SlotRecorder : WalkSampleSink {
+  std::vector<Index> slots;
+  void on_sample(const WalkSample& x) override {
+    if (x.kind == SampleKind::crossing || x.kind == SampleKind::vertex) slots.push_back(x.slot);
+  }
+};
+void BM_WanderLocality(benchmark::State& state) {
+  Ellipsoid& e = ellipsoid(8);
+  const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, state.range(0) ? 0.3 : 0.0, 1.0}, {});
+  const WalkState start = start_state(S, bench::kWanderStart, bench::kWanderVelocity);
+  WalkLimits lim;
+  lim.max_crossings = bench::kWanderCrossings;
+  SlotRecorder rec;
+  for (auto _ : state) {
+    rec.slots.clear();
+    walk(S, start, lim, WalkOptions{}, &rec);
+  }
+  const std::int64_t within[4] = {1, 8, 64, 511};
+  double count[4] = {0, 0, 0, 0}, page = 0;
+  const std::size_t n = rec.slots.size();
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::int64_t d = std::int64_t(rec.slots[k]) - std::int64_t(rec.slots[k - 1]);
+    for (int i = 0; i < 4; ++i) count[i] += std::abs(d) <= within[i];
+    page += (std::uint64_t(rec.slots[k]) * sizeof(PackedWalkFace)) >> 21 !=
+            (std::uint64_t(rec.slots[k - 1]) * sizeof(PackedWalkFace)) >> 21;
+  }
+  const double steps = n > 1 ? double(n - 1) : 1.0;
+  state.counters["next_within_1"] = count[0] / steps;
+  state.counters["next_within_8"] = count[1] / steps;
+  state.counters["next_within_64"] = count[2] / steps;
+  state.counters["next_within_511"] = count[3] / steps;
+  state.counters["huge_page_changes"] = page / steps;
+}
+
 void random_starts(benchmark::State& state, double L, int interleave = 0) {
   World& w = world();
   const WalkSurface S = WalkSurface::build(w.mesh, w.field, {1.0, L, 1.0}, {});
@@ -335,6 +373,7 @@ BENCHMARK(BM_WanderCachedL0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WanderBigL0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WanderCachedFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WanderBigFace)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WanderLocality)->Unit(benchmark::kMillisecond)->Arg(0)->Arg(1)->Iterations(1);
 BENCHMARK(BM_RandomStartsL0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomStartsFace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RandomStartsInterleavedL0)->Unit(benchmark::kMillisecond)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Arg(32);
