@@ -11,7 +11,7 @@
 # usage: tools/bench/bench_pairs.sh A_EXECUTABLE B_EXECUTABLE ROUNDS CASE_REGEX [REPETITIONS]
 #   e.g. tools/bench/bench_pairs.sh old/tools/bench/bench_walk build/tools/bench/bench_walk 3 \
 #        'BM_Wander(Big|Cached)L0$|BM_SetUpBoth/1$'
-# (docs/performance.md quotes its figures from this script since the eighth pass.)
+# (docs/performance.md quotes its figures from this script since the end of the eighth pass.)
 set -euo pipefail
 if [ $# -lt 4 ]; then
   sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//' >&2

@@ -145,31 +145,26 @@ void BM_WanderBigFace(benchmark::State& s) { wander(s, 8, 0.3); }
 // 1.31M-face ellipsoid (range(0) = 0: L = 0, 1: the face model), the fractions of crossings
 // whose next face is within 1, 8, 64 and 511 slots of the last (the lookahead's range), and
 // that change huge page (2 MB of records): the order's figures in docs/performance.md.
-struct SlotRecorder : WalkSampleSink {
-  std::vector<Index> slots;
-  void on_sample(const WalkSample& x) override {
-    if (x.kind == SampleKind::crossing || x.kind == SampleKind::vertex) slots.push_back(x.slot);
-  }
-};
 void BM_WanderLocality(benchmark::State& state) {
   Ellipsoid& e = ellipsoid(8);
   const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, state.range(0) ? 0.3 : 0.0, 1.0}, {});
   const WalkState start = start_state(S, bench::kWanderStart, bench::kWanderVelocity);
   WalkLimits lim;
   lim.max_crossings = bench::kWanderCrossings;
-  SlotRecorder rec;
+  std::vector<Index> slots;
+  bench::SlotRecorder rec(slots);
   for (auto _ : state) {
-    rec.slots.clear();
+    slots.clear();
     walk(S, start, lim, WalkOptions{}, &rec);
   }
   const std::int64_t within[4] = {1, 8, 64, 511};
   double count[4] = {0, 0, 0, 0}, page = 0;
-  const std::size_t n = rec.slots.size();
+  const std::size_t n = slots.size();
   for (std::size_t k = 1; k < n; ++k) {
-    const std::int64_t d = std::int64_t(rec.slots[k]) - std::int64_t(rec.slots[k - 1]);
+    const std::int64_t d = std::int64_t(slots[k]) - std::int64_t(slots[k - 1]);
     for (int i = 0; i < 4; ++i) count[i] += std::abs(d) <= within[i];
-    page += (std::uint64_t(rec.slots[k]) * sizeof(PackedWalkFace)) >> 21 !=
-            (std::uint64_t(rec.slots[k - 1]) * sizeof(PackedWalkFace)) >> 21;
+    page += (std::uint64_t(slots[k]) * sizeof(PackedWalkFace)) >> 21 !=
+            (std::uint64_t(slots[k - 1]) * sizeof(PackedWalkFace)) >> 21;
   }
   const double steps = n > 1 ? double(n - 1) : 1.0;
   state.counters["next_within_1"] = count[0] / steps;

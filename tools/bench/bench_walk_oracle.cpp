@@ -48,17 +48,6 @@ struct Wander {
   WalkResult recorded;       // the recording walk's result, which every timed walk must equal
 };
 
-class FaceRecorder : public WalkSampleSink {
- public:
-  explicit FaceRecorder(std::vector<Index>& faces) : faces_(faces) {}
-  void on_sample(const WalkSample& s) override {
-    if (s.kind == SampleKind::crossing || s.kind == SampleKind::vertex) faces_.push_back(s.slot);
-  }
-
- private:
-  std::vector<Index>& faces_;
-};
-
 Wander& wander(int level, int L10) {
   static std::map<std::pair<int, int>, std::unique_ptr<Wander>> w;
   auto& p = w[{level, L10}];
@@ -70,7 +59,7 @@ Wander& wander(int level, int L10) {
     p->start = start_state(*p->surface, bench::kWanderStart, bench::kWanderVelocity);
     WalkLimits lim;
     lim.max_crossings = kWanderCrossings;
-    FaceRecorder rec(p->faces);
+    bench::SlotRecorder rec(p->faces);
     p->faces.reserve(kWanderCrossings);
     p->recorded = walk(*p->surface, p->start, lim, WalkOptions{}, &rec);
   }

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "core/vec.h"
+#include "dynamics/walk.h"
 #include "mesh/halfedge_mesh.h"
 #include "surfaces/surface.h"
 
@@ -21,5 +23,18 @@ inline HalfedgeMesh wander_mesh(int level) {
   o.resolution = level;
   return HalfedgeMesh::build(generate_mesh(*parse_surface("ellipsoid:a=1,b=1.5,c=2"), o));
 }
+
+// The slot of every face a walk enters (its crossing and vertex samples), in order: the
+// oracle's recorded future, and the wander's locality figures in bench_walk.
+class SlotRecorder : public WalkSampleSink {
+ public:
+  explicit SlotRecorder(std::vector<Index>& slots) : slots_(slots) {}
+  void on_sample(const WalkSample& s) override {
+    if (s.kind == SampleKind::crossing || s.kind == SampleKind::vertex) slots_.push_back(s.slot);
+  }
+
+ private:
+  std::vector<Index>& slots_;
+};
 
 }  // namespace gg::bench
