@@ -758,6 +758,32 @@ inline WalkState to_mesh_numbering(const WalkSurface& S, WalkState st) {
   }
 }
 
+// Entering another 4 KiB page of the records: a line of each of the two pages on either
+// side of it in memory, so that their address translations are ready when the path goes on
+// to one of them (docs/performance.md, "Ninth pass"). On this project's VM a read on a page
+// not translated recently costs about 110 ns more than one on a translated page (130
+// against 20 ns; guest huge pages do not help: the host maps the guest's memory in 4 KiB
+// pages; bench_memory_latency BM_PageWalk), and the wander on the 1.31M-face ellipsoid
+// enters a page not seen in its last 3000 crossings at one crossing in five. In the Morton
+// order a page's 32 records are a patch of the surface, and the page the path leaves for is
+// within two pages of it in memory at 65% of the page changes (within one: 54%). Only the
+// translation is the point (which line does not matter: the middle one, measured even with
+// the first and last); addresses past the records' ends are harmless (a prefetch never
+// faults). Wander and random starts at L = 0 1.13 and 1.08 of the rate without
+// (bench_walk); against a table of each page's six most-bordering pages (built in the
+// set-up: 7% more set-up time, 0.4 byte per face) as fast or faster.
+constexpr std::uintptr_t kPage = 4096;
+constexpr std::uintptr_t kWarmPages = 2;
+[[gnu::always_inline]] inline void warm_pages(const WalkSurface& S, Index w, std::uintptr_t& page) {
+  const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(S.packed() + w) / kPage;
+  if (p == page) return;
+  page = p;
+  for (std::uintptr_t k = 1; k <= kWarmPages; ++k) {
+    __builtin_prefetch(reinterpret_cast<const void*>((p + k) * kPage + kPage / 2));
+    __builtin_prefetch(reinterpret_cast<const void*>((p - k) * kPage + kPage / 2));
+  }
+}
+
 #ifdef GG_WALK_ORACLE
 }  // namespace
 // Only in tools/bench/bench_walk_oracle (docs/performance.md, "Seventh pass"), never in the
@@ -907,6 +933,7 @@ class WalkRun {
     if (prefetch && walk_oracle::sequence && walk_oracle::at_entry) oracle_prefetch(S_, res_.crossings);
 #endif
     if (prefetch && own_prefetches()) prefetch_neighbours(S_, st_.face, sink_ != nullptr);
+    if (prefetch && own_prefetches()) warm_pages(S_, st_.face, page_);
     const double remaining = limits_.max_time - st_.t;
     const FaceExit x = find_exit(S_, st_, mask_, remaining);
     const double span = x.edge < 0 ? remaining : std::min(x.t, remaining);  // time spent in this face
@@ -972,6 +999,7 @@ class WalkRun {
   unsigned mask_ = 0;  // edges of the current face the disk stands on (none at the start)
   int zero_time_run_ = 0;
   int exit_edge_ = -1;
+  std::uintptr_t page_ = 0;  // the 4 KiB page of memory the current record is on (warm_pages)
   bool done_ = false;
 };
 

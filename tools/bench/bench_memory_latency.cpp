@@ -6,6 +6,14 @@
 // the walk's are (io/huge_pages.h). Arguments: the number of records (1,280 and 20,480 fit
 // the caches; 1,310,720 is the level-8 meshes' 252 MB).
 //   ns_per_read   the latency of one dependent read at that size
+// BM_PageWalk (issue 16's ninth pass): the same chain, but one 64-byte line per 4 KiB page,
+// every read on another page, the pages in random order: the lines themselves (one per
+// page: 2.7 MB at 168 MB) fit the caches, so what grows with the size is the address
+// translation, once the pages outnumber the TLB's entries. Arguments: megabytes (16: 4096
+// pages; 168: the 1.31M-face records' pages) and whether the array is advised for huge
+// pages (1) or not (0). Where the host maps the guest's memory in 4 KiB pages (this
+// project's VM), huge pages change nothing here, and a translation missed costs about as
+// much as the line's own miss in memory.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -46,6 +54,34 @@ void BM_DependentRead(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DependentRead)->Arg(1280)->Arg(20480)->Arg(81920)->Arg(1310720)->Unit(benchmark::kMillisecond);
+
+void BM_PageWalk(benchmark::State& state) {
+  constexpr std::size_t kPage = 4096;
+  const std::size_t pages = std::size_t(state.range(0)) * (std::size_t(1) << 20) / kPage;
+  const bool huge = state.range(1) != 0;
+  std::vector<std::uint32_t> a;  // one chain link at the start of each page
+  a.reserve(pages * kPage / sizeof(std::uint32_t));
+  if (huge) gg::advise_huge_pages(a.data(), a.capacity() * sizeof(std::uint32_t));
+#if defined(__linux__) && defined(MADV_NOHUGEPAGE)
+  else ::madvise(reinterpret_cast<void*>((reinterpret_cast<std::uintptr_t>(a.data()) + kPage - 1) & ~(kPage - 1)),
+                 a.capacity() * sizeof(std::uint32_t) / kPage * kPage - kPage, MADV_NOHUGEPAGE);
+#endif
+  a.resize(pages * kPage / sizeof(std::uint32_t));
+  constexpr std::size_t kStride = kPage / sizeof(std::uint32_t);
+  std::vector<std::uint32_t> order(pages);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(16));
+  for (std::size_t i = 0; i < pages; ++i) a[order[i] * kStride] = order[(i + 1) % pages];
+  constexpr std::uint64_t kReads = 1 << 22;
+  std::uint32_t c = 0;
+  for (auto _ : state) {
+    for (std::uint64_t k = 0; k < kReads; ++k) c = a[std::size_t(c) * kStride];
+    benchmark::DoNotOptimize(c);
+  }
+  state.counters["ns_per_read"] = benchmark::Counter(double(state.iterations()) * double(kReads) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PageWalk)->ArgNames({"MB", "huge"})->Args({16, 1})->Args({168, 1})->Args({168, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -22,6 +22,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <unordered_map>
 #include <vector>
 
 #include "dynamics/locate.h"
@@ -145,6 +146,10 @@ void BM_WanderBigFace(benchmark::State& s) { wander(s, 8, 0.3); }
 // 1.31M-face ellipsoid (range(0) = 0: L = 0, 1: the face model), the fractions of crossings
 // whose next face is within 1, 8, 64 and 511 slots of the last (the lookahead's range), and
 // that change huge page (2 MB of records): the order's figures in docs/performance.md.
+// Then the 4 KiB pages of memory (the address translation's, "Ninth pass"): the fraction of
+// crossings that change page, of those page changes whose next page is within one and two
+// pages of the last in memory (what the walk's warm_pages asks for), and of crossings that
+// enter a page not entered in the 3000 crossings before.
 void BM_WanderLocality(benchmark::State& state) {
   Ellipsoid& e = ellipsoid(8);
   const WalkSurface S = WalkSurface::build(e.mesh, e.field, {1.0, state.range(0) ? 0.3 : 0.0, 1.0}, {});
@@ -172,6 +177,24 @@ void BM_WanderLocality(benchmark::State& state) {
   state.counters["next_within_64"] = count[2] / steps;
   state.counters["next_within_511"] = count[3] / steps;
   state.counters["huge_page_changes"] = page / steps;
+  std::unordered_map<std::uintptr_t, std::size_t> last_entered;
+  double changes = 0, near1 = 0, near2 = 0, cold = 0;
+  auto page_of = [&](Index w) { return reinterpret_cast<std::uintptr_t>(S.packed() + w) / 4096; };
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::uintptr_t p = page_of(slots[k]), q = page_of(slots[k - 1]);
+    if (p != q) {
+      ++changes;
+      const std::uintptr_t d = p > q ? p - q : q - p;
+      near1 += d <= 1, near2 += d <= 2;
+    }
+    const auto it = last_entered.find(p);
+    cold += it == last_entered.end() || k - it->second > 3000;
+    last_entered[p] = k;
+  }
+  state.counters["page_changes"] = changes / steps;
+  state.counters["next_page_within_1"] = changes > 0 ? near1 / changes : 0;
+  state.counters["next_page_within_2"] = changes > 0 ? near2 / changes : 0;
+  state.counters["page_not_in_last_3000"] = cold / steps;
 }
 
 void random_starts(benchmark::State& state, double L, int interleave = 0) {
