@@ -12,8 +12,8 @@
 // translation, once the pages outnumber the TLB's entries. Arguments: megabytes (16: 4096
 // pages; 168: the 1.31M-face records' pages) and whether the array is advised for huge
 // pages (1) or not (0). Where the host maps the guest's memory in 4 KiB pages (this
-// project's VM), huge pages change nothing here, and a translation missed costs about as
-// much as the line's own miss in memory.
+// project's VM), huge pages change nothing here, and a translation missed costs more than
+// the line's own miss in memory (130 against 20 ns here, of a record's 175).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -59,7 +59,7 @@ void BM_PageWalk(benchmark::State& state) {
   constexpr std::size_t kPage = 4096;
   const std::size_t pages = std::size_t(state.range(0)) * (std::size_t(1) << 20) / kPage;
   const bool huge = state.range(1) != 0;
-  std::vector<std::uint32_t> a;  // one chain link at the start of each page
+  std::vector<std::uint32_t> a;  // one chain link every 4 KiB: one on each page
   a.reserve(pages * kPage / sizeof(std::uint32_t));
   if (huge) gg::advise_huge_pages(a.data(), a.capacity() * sizeof(std::uint32_t));
 #if defined(__linux__) && defined(MADV_NOHUGEPAGE)

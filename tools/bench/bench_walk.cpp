@@ -165,11 +165,24 @@ void BM_WanderLocality(benchmark::State& state) {
   const std::int64_t within[4] = {1, 8, 64, 511};
   double count[4] = {0, 0, 0, 0}, page = 0;
   const std::size_t n = slots.size();
+  // The 4 KiB pages by the records' addresses; the last crossing that entered each.
+  std::unordered_map<std::uintptr_t, std::size_t> last_entered;
+  double changes = 0, near1 = 0, near2 = 0, cold = 0;
+  auto page_of = [&](Index w) { return reinterpret_cast<std::uintptr_t>(S.packed() + w) / 4096; };
   for (std::size_t k = 1; k < n; ++k) {
     const std::int64_t d = std::int64_t(slots[k]) - std::int64_t(slots[k - 1]);
     for (int i = 0; i < 4; ++i) count[i] += std::abs(d) <= within[i];
     page += (std::uint64_t(slots[k]) * sizeof(PackedWalkFace)) >> 21 !=
             (std::uint64_t(slots[k - 1]) * sizeof(PackedWalkFace)) >> 21;
+    const std::uintptr_t p = page_of(slots[k]), q = page_of(slots[k - 1]);
+    if (p != q) {
+      ++changes;
+      const std::uintptr_t pd = p > q ? p - q : q - p;
+      near1 += pd <= 1, near2 += pd <= 2;
+    }
+    const auto it = last_entered.find(p);
+    cold += it == last_entered.end() || k - it->second > 3000;
+    last_entered[p] = k;
   }
   const double steps = n > 1 ? double(n - 1) : 1.0;
   state.counters["next_within_1"] = count[0] / steps;
@@ -177,20 +190,6 @@ void BM_WanderLocality(benchmark::State& state) {
   state.counters["next_within_64"] = count[2] / steps;
   state.counters["next_within_511"] = count[3] / steps;
   state.counters["huge_page_changes"] = page / steps;
-  std::unordered_map<std::uintptr_t, std::size_t> last_entered;
-  double changes = 0, near1 = 0, near2 = 0, cold = 0;
-  auto page_of = [&](Index w) { return reinterpret_cast<std::uintptr_t>(S.packed() + w) / 4096; };
-  for (std::size_t k = 1; k < n; ++k) {
-    const std::uintptr_t p = page_of(slots[k]), q = page_of(slots[k - 1]);
-    if (p != q) {
-      ++changes;
-      const std::uintptr_t d = p > q ? p - q : q - p;
-      near1 += d <= 1, near2 += d <= 2;
-    }
-    const auto it = last_entered.find(p);
-    cold += it == last_entered.end() || k - it->second > 3000;
-    last_entered[p] = k;
-  }
   state.counters["page_changes"] = changes / steps;
   state.counters["next_page_within_1"] = changes > 0 ? near1 / changes : 0;
   state.counters["next_page_within_2"] = changes > 0 ? near2 / changes : 0;
