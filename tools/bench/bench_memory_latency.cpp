@@ -32,26 +32,37 @@ struct alignas(64) Record {
 };
 static_assert(sizeof(Record) == 192);
 
+// 0 .. n-1 in a random order (fixed seed): chained each to the next, one cycle through all,
+// so that no element is read twice before every other has been.
+std::vector<std::uint32_t> random_cycle(std::size_t n) {
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(16));
+  return order;
+}
+
+// Follows the chain (next(c): the element after c) for kReads reads per iteration and
+// reports ns_per_read: (reads / 1e9) per second, inverted.
+template <class Next>
+void time_chain(benchmark::State& state, Next next) {
+  constexpr std::uint64_t kReads = 1 << 22;
+  std::uint32_t c = 0;
+  for (auto _ : state) {
+    for (std::uint64_t k = 0; k < kReads; ++k) c = next(c);
+    benchmark::DoNotOptimize(c);
+  }
+  state.counters["ns_per_read"] = benchmark::Counter(double(state.iterations()) * double(kReads) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_DependentRead(benchmark::State& state) {
   const std::size_t n = std::size_t(state.range(0));
   std::vector<Record> r;
   gg::reserve_huge(r, n);
   r.resize(n);
-  // The records chained in a random order (fixed seed), one cycle through all: no record
-  // is read twice before every other has been.
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::shuffle(order.begin(), order.end(), std::mt19937_64(16));
+  const std::vector<std::uint32_t> order = random_cycle(n);
   for (std::size_t i = 0; i < n; ++i) r[order[i]].next = order[(i + 1) % n];
-  constexpr std::uint64_t kReads = 1 << 22;
-  std::uint32_t c = 0;
-  for (auto _ : state) {
-    for (std::uint64_t k = 0; k < kReads; ++k) c = r[c].next;
-    benchmark::DoNotOptimize(c);
-  }
-  // (reads / 1e9) per second, inverted: nanoseconds per read.
-  state.counters["ns_per_read"] = benchmark::Counter(double(state.iterations()) * double(kReads) * 1e-9,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  time_chain(state, [&](std::uint32_t c) { return r[c].next; });
 }
 BENCHMARK(BM_DependentRead)->Arg(1280)->Arg(20480)->Arg(81920)->Arg(1310720)->Unit(benchmark::kMillisecond);
 
@@ -68,18 +79,9 @@ void BM_PageWalk(benchmark::State& state) {
 #endif
   a.resize(pages * kPage / sizeof(std::uint32_t));
   constexpr std::size_t kStride = kPage / sizeof(std::uint32_t);
-  std::vector<std::uint32_t> order(pages);
-  std::iota(order.begin(), order.end(), 0u);
-  std::shuffle(order.begin(), order.end(), std::mt19937_64(16));
+  const std::vector<std::uint32_t> order = random_cycle(pages);
   for (std::size_t i = 0; i < pages; ++i) a[order[i] * kStride] = order[(i + 1) % pages];
-  constexpr std::uint64_t kReads = 1 << 22;
-  std::uint32_t c = 0;
-  for (auto _ : state) {
-    for (std::uint64_t k = 0; k < kReads; ++k) c = a[std::size_t(c) * kStride];
-    benchmark::DoNotOptimize(c);
-  }
-  state.counters["ns_per_read"] = benchmark::Counter(double(state.iterations()) * double(kReads) * 1e-9,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  time_chain(state, [&](std::uint32_t c) { return a[std::size_t(c) * kStride]; });
 }
 BENCHMARK(BM_PageWalk)->ArgNames({"MB", "huge"})->Args({16, 1})->Args({168, 1})->Args({168, 0})->Unit(benchmark::kMillisecond);
 
